@@ -46,8 +46,14 @@ await "$TMP/spy.log" 'Found [0-9]* LCM types' || fail "lcm-spy did not load our 
 
 "$CONTROLLER" --lcm-url "$URL" --quiet >"$TMP/controller.log" 2>&1 &
 pids+=($!)
-"$SIM" --lcm-url "$URL" --mode realtime --duration 3 --quiet >"$TMP/sim.log" 2>&1 \
-  || fail "echorig-sim failed"
+# A run publishes SIM_EVENT only at its start and end, and one datagram can be
+# lost while two JVMs load on a busy machine: repeat short runs (bounded)
+# until the probe has seen every channel.
+for _ in 1 2 3 4 5; do
+  "$SIM" --lcm-url "$URL" --mode realtime --duration 3 --quiet >"$TMP/sim.log" 2>&1 \
+    || fail "echorig-sim failed"
+  kill -0 "$probe" 2>/dev/null || break
+done
 wait "$probe" || fail "lcm-spy did not decode every channel"
 kill -0 "$spy" 2>/dev/null || fail "scripts/spy died"
 ! grep -q 'Exception' "$TMP/spy.log" || fail "lcm-spy threw an exception"
