@@ -512,13 +512,74 @@ TEST(RunOneUrl, AFloodOnAnUnrelatedChannelIsNeitherBufferedNorRecorded) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));  // flooding before the run
     r = run_echorig({"run", "--out", out, "--lcm-url", url_for(17831)}, dir + "/e.log");
   }
-  ASSERT_EQ(r.code, 0) << r.output;
+  // The flood (60 MB/s) can overrun the recorder's socket buffer on a busy
+  // machine: the run must then say what it lost, never claim a result it did
+  // not see. The sim and the controller re-send in lockstep, so the run itself
+  // is the run alone either way.
+  const auto s = nlohmann::json::parse(slurp(out + "/summary.json"));
+  if (r.code != 0) {
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_FALSE(s["success"].get<bool>());
+    EXPECT_GT(s["missing_state_ticks"].get<int64_t>(), 0) << r.output;
+  }
+  const auto solo = run_echorig({"run", "--out", dir + "/solo", "--lcm-url", url_for(17839)},
+                                dir + "/solo.log");
+  ASSERT_EQ(solo.code, 0) << solo.output;
+  EXPECT_EQ(slurp(out + "/sim_state.csv"), slurp(dir + "/solo/sim_state.csv"));
   // The paper scenario's own record is ~0.5 MB; every 60 KB datagram of the
   // flood recorded would add up to far more.
   EXPECT_LT(file_size(out + "/run.lcmlog"), 2 * 1024 * 1024);
   struct rusage ru {};
   ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &ru), 0);
   EXPECT_LT(ru.ru_maxrss, 80 * 1024) << "KB: the largest of echorig and its children";
+}
+
+// Two whole runs started together on one URL: each either succeeds or fails
+// saying another run is on the URL -- never a "success" made of both runs'
+// ticks -- and each drives the trajectory of a run alone.
+TEST(RunOneUrl, TwoRunsAtOnceNeverMix) {
+  ScopedDir scoped;
+  const std::string& dir = scoped.path;
+  const auto solo = run_echorig({"run", "--out", dir + "/solo", "--lcm-url", url_for(17837)},
+                                dir + "/solo.log");
+  ASSERT_EQ(solo.code, 0) << solo.output;
+  const std::string alone = slurp(dir + "/solo/trajectory.csv");
+  ASSERT_GT(alone.size(), 1000u);
+
+  Supervisor sup;
+  for (const char* who : {"a", "b"}) {
+    sup.spawn({who,
+               {kEchorig, "run", "--out", dir + "/" + who, "--lcm-url", url_for(17838)},
+               dir + "/" + who + ".log",
+               {}});
+  }
+  int failed_saying_so = 0;
+  for (const char* who : {"a", "b"}) {
+    ASSERT_TRUE(sup.wait_exit(who, 150.0)) << who;
+    const auto info = sup.exit_info(who);
+    ASSERT_TRUE(info && info->exited) << who;
+    const std::string log = slurp(dir + "/" + who + ".log");
+    const auto s = nlohmann::json::parse(slurp(dir + "/" + who + "/summary.json"));
+    // Each run follows its own run id, so even a run that fails for the
+    // company on its URL drove exactly the solo trajectory.
+    EXPECT_EQ(slurp(dir + "/" + who + "/trajectory.csv"), alone) << who << ": mixed\n" << log;
+    if (info->code == 0) {
+      EXPECT_TRUE(s["success"].get<bool>()) << who;
+    } else {
+      EXPECT_EQ(info->code, 1) << who << "\n" << log;
+      EXPECT_FALSE(s["success"].get<bool>()) << who;
+      EXPECT_NE(log.find("another run is on LCM URL"), std::string::npos) << who << "\n" << log;
+      ++failed_saying_so;
+    }
+  }
+  // Runs that both succeeded cannot have overlapped: neither heard the other.
+  if (failed_saying_so == 0) {
+    for (const char* who : {"a", "b"}) {
+      const auto s = nlohmann::json::parse(slurp(dir + "/" + who + "/summary.json"));
+      EXPECT_EQ(s["foreign_messages"].get<int64_t>(), 0) << who;
+    }
+  }
+  EXPECT_TRUE(processes_mentioning(url_for(17838).substr(7, 20)).empty());
 }
 
 TEST(RunOutput, AScenarioNameIsNeverAPath) {
