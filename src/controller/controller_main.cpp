@@ -21,8 +21,10 @@ const char* const kDescription =
     "once it has SONAR, COMPASS and ENCODERS of tick k it runs one step of the\n"
     "control core and publishes WHEEL_CMD for tick k and CONTROLLER_STATUS,\n"
     "stamped with the run id; messages of other runs are ignored and counted.\n"
-    "Parameters come from SCENARIO's controller section (default: the built-in\n"
-    "paper scenario); the run's MISSION is checked against it. In real time,\n"
+    "Where to go (start, target, target azimuth, control period, wheel geometry)\n"
+    "comes from the run's MISSION; everything else from SCENARIO's controller\n"
+    "section and servo curves (default: the built-in paper scenario). In lockstep\n"
+    "the first tick waits for the MISSION. In real time,\n"
     "no complete tick for controller.sensor_timeout_s of wall time commands\n"
     "1500/1500 us (stop) until sensors return; in lockstep it only says so.\n"
     "Exit status: 0 on the run's RUN_FINISHED or SIGINT/SIGTERM; 2 bad flags\n"
@@ -70,7 +72,7 @@ int main(int argc, char** argv) {
       params, controller::ControllerNodeConfig{run_id, sc.controller.sensor_timeout_s,
                                                sc.sim.mode == SimMode::Lockstep,
                                                sc.controller.target_heading_deg,
-                                               sc.sim.control_period});
+                                               sc.sim.control_period, sc});
   if (!quiet)
     std::fprintf(stderr, "echorig-controller: scenario %s (%s), obstacle on the %s, target "
                  "%.1f deg, LCM %s\n", sc.name.c_str(), sc.source.c_str(),

@@ -84,7 +84,7 @@ void ControllerNode::on_message(const std::string& channel, const void* data, si
   else if (channel == bb::kChannelEncoders)
     on_part(bb::kChannelEncoders, bb::decode_encoders(data, size), false, now_us);
   else if (channel == bb::kChannelMission)
-    on_mission(data, size);
+    on_mission(data, size, now_us);
   else if (channel == bb::kChannelSimEvent)
     on_sim_event(data, size);
 }
@@ -110,10 +110,21 @@ void ControllerNode::on_part(const char* channel, const bb::Decoded<bb::InRun<Pa
     }
     return;
   }
-  if (auto f = assembler_.add(d->msg)) act(*f, now_us);
+  if (auto f = assembler_.add(d->msg)) ready(*f, now_us);
 }
 
-void ControllerNode::on_mission(const void* data, size_t size) {
+void ControllerNode::ready(const SensorFrame& f, int64_t now_us) {
+  if (cfg_.scenario && cfg_.lockstep && !counters_.mission_seen) {
+    if (!held_)
+      log(bb::LogLine::Info, format("tick %lld complete before the run's MISSION: waiting for it",
+                                    static_cast<long long>(f.tick)));
+    held_ = f;
+    return;
+  }
+  act(f, now_us);
+}
+
+void ControllerNode::on_mission(const void* data, size_t size, int64_t now_us) {
   const auto d = bb::decode_mission(data, size);
   if (!d) return drop(bb::kChannelMission, d.error);
   if (!follow(d->run_id, -1, "MISSION") || counters_.mission_seen) return;
@@ -127,11 +138,55 @@ void ControllerNode::on_mission(const void* data, size_t size) {
   if (std::fabs(m.control_period_s - cfg_.control_period_s) > 1e-9)
     diff += format(" control period %.4f s (mine %.4f s);", m.control_period_s,
                    cfg_.control_period_s);
-  if (diff.empty()) return;
-  counters_.mission_mismatch = true;
-  log(bb::LogLine::Warn,
-      "warning: the MISSION of run \"" + m.scenario_name + "\" differs from this controller's "
-      "scenario:" + diff + " give both programs the same scenario file");
+  if (!diff.empty()) {
+    counters_.mission_mismatch = true;
+    log(bb::LogLine::Warn,
+        "warning: the MISSION of run \"" + m.scenario_name + "\" differs from this controller's "
+        "scenario:" + diff + (cfg_.scenario ? " following the MISSION" : " give both programs the same scenario file"));
+  }
+  if (cfg_.scenario) apply_mission(m);
+  if (held_) {
+    const SensorFrame f = *held_;
+    held_.reset();
+    act(f, now_us);
+  }
+}
+
+namespace {
+
+// The controller's scenario with where to go taken from the run's MISSION.
+Scenario with_mission(Scenario sc, const bb::Mission& m) {
+  sc.start = Pose2{m.start_x, m.start_y, m.start_heading_deg};
+  sc.target.center = Vec2{m.target_x, m.target_y};
+  sc.target.radius = m.target_radius;
+  sc.controller.target_heading_deg = m.target_azimuth_deg;
+  sc.sim.control_period = m.control_period_s;
+  sc.robot.wheel_radius = m.wheel_radius_m;
+  sc.robot.track = m.track_m;
+  sc.robot.encoder_ticks_per_rev = m.encoder_ticks_per_rev;
+  return sc;
+}
+
+}  // namespace
+
+void ControllerNode::apply_mission(const bb::Mission& m) {
+  if (counters_.answered > 0) {
+    log(bb::LogLine::Warn, "warning: the run's MISSION came after the first step: ignored, "
+                           "parameters from this controller's scenario");
+    return;
+  }
+  try {
+    params_ = to_core_params(with_mission(*cfg_.scenario, m));
+  } catch (const std::exception& e) {
+    log(bb::LogLine::Warn, std::string("warning: the run's MISSION gives no valid parameters (") +
+                               e.what() + "): parameters from this controller's scenario");
+    return;
+  }
+  wf_init(&state_, &params_);
+  counters_.mission_applied = true;
+  log(bb::LogLine::Info,
+      format("MISSION of run \"%s\": target (%.3f, %.3f) m, azimuth %.1f deg",
+             m.scenario_name.c_str(), m.target_x, m.target_y, m.target_azimuth_deg));
 }
 
 void ControllerNode::on_sim_event(const void* data, size_t size) {

@@ -251,6 +251,10 @@ void SimNode::realtime_step(int64_t now_us) {
   if (now_us - next_step_us_ > period_us_) next_step_us_ = now_us;
   if (world_->utime() >= (world_->tick() + 1) * period_us_) {
     world_->advance_control_period();  // no further steps: bumps the tick
+    if (world_->utime() - mission_.utime >= std::max<int64_t>(resend_us_, 1000000)) {
+      mission_.utime = world_->utime();
+      out_.datagrams.push_back(bb::to_datagram(cfg_.run_id, mission_));
+    }
     begin_tick(now_us);
   }
 }

@@ -97,7 +97,7 @@ struct Nodes {
     scn.sim.stop_at_target = false;
     sim = std::make_unique<sim::SimNode>(scn, sim::SimNodeConfig{kRun, 0.1, 0.0});
     ctl = std::make_unique<controller::ControllerNode>(
-        to_core_params(scn), controller::ControllerNodeConfig{kRun, 0.5, true, 0.0, 0.1});
+        to_core_params(scn), controller::ControllerNodeConfig{kRun, 0.5, true, 0.0, 0.1, std::nullopt});
     sim->start(0);
     sim->take_outbox();
     sim->take_states();
@@ -161,6 +161,29 @@ TEST(LcmFuzz, NoDatagramCrashesThrowsOrWedgesADecoderOrANode) {
     EXPECT_GT(accepted, 0u) << ch;
     expect_alive(n, ch, finished_by_valid_run_finished);
   }
+}
+
+// A controller that takes where to go from the MISSION: a mutated MISSION of
+// its run either gives valid parameters or is refused and said; either way
+// the next valid tick is answered.
+TEST(LcmFuzz, AMutatedMissionNeverBreaksTheControllersParameters) {
+  std::mt19937_64 rng(20261218);
+  const Scenario scn = default_scenario();
+  const bb::Datagram valid = valid_of(bb::kChannelMission, 0);
+  int applied = 0, refused = 0;
+  for (int i = 0; i < 5000; ++i) {
+    controller::ControllerNodeConfig cfg{kRun, 0.5, true, 0.0, 0.1, scn};
+    controller::ControllerNode c(to_core_params(scn), cfg);
+    const std::string b = fuzz_bytes(rng, valid.data);
+    c.on_message(bb::kChannelMission, b.data(), b.size(), 0);
+    if (!c.counters().mission_seen) c.on_message(valid.channel, valid.data.data(), valid.data.size(), 0);
+    (c.counters().mission_applied ? applied : refused)++;
+    SensorFrame f;
+    for (const auto& g : bb::sensor_datagrams(kRun, f)) c.on_message(g.channel, g.data.data(), g.data.size(), 0);
+    ASSERT_EQ(c.counters().answered, 1u) << "mutation " << i;
+  }
+  EXPECT_GT(applied, 0);
+  EXPECT_GT(refused, 0);
 }
 
 // The hand-made worst cases, as raw datagrams.

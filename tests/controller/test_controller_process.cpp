@@ -28,6 +28,7 @@
 #include "child_process.hpp"
 #include "echorig/control/core_io.hpp"
 #include "echorig/bridge/codec.hpp"
+#include "echorig/sim/sim_node.hpp"
 #include "echorig/lcm_bridge.hpp"
 
 #if defined(__GNUC__)
@@ -110,11 +111,15 @@ class Peer {
     while (!pred() && Clock::now() < end) lcm_.handleTimeout(20);
     return pred();
   }
-  // Sends `f` until its WHEEL_CMD arrives (the controller may still be
-  // starting up); returns false on timeout.
+  // Sends the run's MISSION and `f` until its WHEEL_CMD arrives (the
+  // controller may still be starting up), as the sim re-sends both; returns
+  // false on timeout.
   bool send_until_answered(const SensorFrame& f, double timeout_s = 5.0) {
+    const std::string mission =
+        echorig::bridge::encode(kRun, echorig::sim::mission_of(mission_scenario));
     const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
     while (Clock::now() < end) {
+      publish_raw(echorig::bridge::kChannelMission, mission);
       publish_frame(f);
       if (pump_until([&] { return cmds.count(f.tick) > 0; }, 0.2)) return true;
     }
@@ -123,6 +128,7 @@ class Peer {
 
   std::map<int64_t, std::vector<lb::WheelCommand>> cmds;
   std::vector<controller_status_t> statuses;
+  Scenario mission_scenario = default_scenario();  // the run the peer plays
 
  private:
   void on_cmd(const lcm::ReceiveBuffer* rb, const std::string&) {
@@ -243,6 +249,7 @@ TEST(ControllerProcess, StaleSensorsStopThenResume) {
                          "sim: {mode: realtime}\n";
   const std::string url = url_for(17652);
   Peer peer(url);
+  peer.mission_scenario.sim.mode = SimMode::Realtime;
   Child child({yaml, "--lcm-url", url}, fx.err_path());
   const double n = -1;
   ASSERT_TRUE(peer.send_until_answered(frame(0, 0.0, {n, n, n, n, n, n})))

@@ -180,14 +180,21 @@ TEST(RunReplay, LoggedSensorsIntoAFreshControllerGiveTheSameCommands) {
         e.eventnum = n++;
         e.timestamp = t0 + tick * 5000 + within * 10;
         ASSERT_EQ(w.writeEvent(&e), 0);
+      } else if (ev->channel == "MISSION") {
+        // The controller's first step waits for the run's MISSION.
+        lcm::LogEvent e = *ev;
+        e.eventnum = n++;
+        e.timestamp = t0 + std::max<int64_t>(last_tick, 0) * 5000 + within * 10;
+        ASSERT_EQ(w.writeEvent(&e), 0);
       }
     }
   }
   ASSERT_GT(recorded.size(), 50u);
 
-  // A fresh controller on another port, fed only the sensor channels. If it
-  // misses sensor messages (a transport loss on an overloaded machine: the
-  // controller then answers fewer ticks, and its state would diverge) the
+  // A fresh controller on another port, fed only the MISSION and the sensor
+  // channels. If it misses sensor messages (a transport loss on an
+  // overloaded machine: the controller then answers fewer ticks, and its
+  // state would diverge) the
   // replay is repeated, up to 3 attempts; a complete replay must match.
   const std::string url2 = url_for(17811);
   lcm::LCM lcm(url2);
@@ -207,7 +214,7 @@ TEST(RunReplay, LoggedSensorsIntoAFreshControllerGiveTheSameCommands) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     sup.spawn({"player",
-               {ECHORIG_LCM_LOGPLAYER, "--speed=1", "--regexp=^(SONAR|COMPASS|ENCODERS)$",
+               {ECHORIG_LCM_LOGPLAYER, "--speed=1", "--regexp=^(MISSION|SONAR|COMPASS|ENCODERS)$",
                 "--lcm-url=" + url2, sensors},
                dir + "/player.log", {}});
     const auto t0 = std::chrono::steady_clock::now();

@@ -26,7 +26,7 @@ controller::ControllerNodeConfig ctl_config(const Scenario& s, int64_t run_id) {
   return controller::ControllerNodeConfig{run_id, s.controller.sensor_timeout_s,
                                           s.sim.mode == SimMode::Lockstep,
                                           s.controller.target_heading_deg,
-                                          s.sim.control_period};
+                                          s.sim.control_period, std::nullopt};
 }
 
 std::string csv_of(const std::vector<RobotState>& states) {
@@ -264,6 +264,81 @@ TEST(ControllerNode, AMismatchedMissionIsReported) {
   for (const auto& l : out.logs)
     warned = warned || l.text.find("target azimuth 0.000 deg (mine 45.000 deg)") != std::string::npos;
   EXPECT_TRUE(warned);
+}
+
+TEST(ControllerNode, WhereToGoComesFromTheMission) {
+  // The controller's own scenario says the target is elsewhere (azimuth 45,
+  // target east): following the run's MISSION, it drives the run exactly as
+  // a controller given the sim's scenario does.
+  const Scenario scn = short_paper(40.0);
+  const std::string solo = solo_csv(scn, 5);
+  Scenario mine = scn;
+  mine.controller.target_heading_deg = 45.0;
+  mine.target.center = Vec2{1.0, 0.0};
+  sim::SimNode s(scn, sim::SimNodeConfig{5, 0.1, 30.0});
+  controller::ControllerNodeConfig cfg = ctl_config(mine, 0);
+  cfg.scenario = mine;
+  controller::ControllerNode c(to_core_params(mine), cfg);
+  NodeBus bus;
+  bus.sims = {&s};
+  bus.controllers = {&c};
+  s.start(0);
+  while (!bus.all_sims_finished()) bus.advance(1000);
+  EXPECT_TRUE(c.counters().mission_applied);
+  EXPECT_TRUE(c.counters().mission_mismatch);
+  EXPECT_EQ(csv_of(bus.states.at(0)), solo);
+}
+
+TEST(ControllerNode, InLockstepTheFirstTickWaitsForTheMission) {
+  const Scenario scn = short_paper(1.0);
+  Scenario mine = scn;
+  mine.controller.target_heading_deg = 45.0;
+  sim::SimNode s(scn, sim::SimNodeConfig{6, 0.1, 30.0});
+  controller::ControllerNodeConfig cfg = ctl_config(mine, 0);
+  cfg.scenario = mine;
+  controller::ControllerNode c(to_core_params(mine), cfg);
+  s.start(0);
+  std::vector<bb::Datagram> mission;
+  for (const auto& g : s.take_outbox().datagrams) {
+    if (g.channel == bb::kChannelMission) mission.push_back(g);
+    else c.on_message(g.channel, g.data.data(), g.data.size(), 0);
+  }
+  ASSERT_EQ(mission.size(), 1u);
+  EXPECT_EQ(c.counters().answered, 0u) << "stepped before the MISSION";
+  EXPECT_TRUE(c.take_outbox().datagrams.empty());
+  c.on_message(mission[0].channel, mission[0].data.data(), mission[0].data.size(), 0);
+  EXPECT_EQ(c.counters().answered, 1u);
+  EXPECT_TRUE(c.counters().mission_applied);
+  bool answered_tick0 = false;
+  for (const auto& g : c.take_outbox().datagrams) {
+    if (g.channel != bb::kChannelWheelCmd) continue;
+    const auto w = bb::decode_wheel_cmd(g.data.data(), g.data.size());
+    answered_tick0 = w && w->msg.tick == 0 && w->run_id == 6;
+  }
+  EXPECT_TRUE(answered_tick0);
+}
+
+TEST(ControllerNode, AMissionWithoutValidParametersIsIgnoredAndSaid) {
+  const Scenario scn = short_paper(1.0);
+  sim::SimNode s(scn, sim::SimNodeConfig{7, 0.1, 30.0});
+  controller::ControllerNodeConfig cfg = ctl_config(scn, 0);
+  cfg.scenario = scn;
+  controller::ControllerNode c(to_core_params(scn), cfg);
+  s.start(0);
+  for (const auto& g : s.take_outbox().datagrams) {
+    if (g.channel != bb::kChannelMission) continue;
+    auto m = bb::decode_mission(g.data.data(), g.data.size());
+    ASSERT_TRUE(m);
+    bb::Mission bad = m->msg;
+    bad.wheel_radius_m = 1e6;  // a valid message, but no robot has such a wheel
+    const bb::Datagram d = bb::to_datagram(7, bad);
+    c.on_message(d.channel, d.data.data(), d.data.size(), 0);
+  }
+  EXPECT_FALSE(c.counters().mission_applied);
+  bool said = false;
+  for (const auto& l : c.take_outbox().logs)
+    said = said || l.text.find("gives no valid parameters") != std::string::npos;
+  EXPECT_TRUE(said);
 }
 
 }  // namespace

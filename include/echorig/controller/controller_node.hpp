@@ -23,9 +23,16 @@
 // the controller, so stale sensors only mean the sim is slow or paused: the
 // node says so and sends nothing (no wall-clock timeout alters the run).
 //
-// MISSION: the node checks that the run's mission agrees with the scenario
-// it was given (target azimuth, control period) and warns when not; its
-// control parameters always come from its own scenario.
+// MISSION: with config.scenario set (echorig-controller always sets it), the
+// run's MISSION says where to go -- start pose, target, target azimuth,
+// control period, wheel geometry -- and the parameters are rebuilt from the
+// scenario with those values before the first step; the scenario keeps what
+// is the controller's own (gains, speeds, thresholds, servo curves). So a
+// scenario's target is given once, to the sim. In lockstep the first
+// complete tick waits for the MISSION (the sim re-sends both until
+// answered), so the result never depends on which datagram came first.
+// A MISSION that differs from the scenario is reported; one that cannot give
+// valid parameters, or comes after the first step, is reported and ignored.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +41,7 @@
 
 #include "echorig/bridge/bridge.hpp"
 #include "echorig/control/wallfollow.h"
+#include "echorig/scenario.hpp"
 
 namespace echorig {
 namespace controller {
@@ -45,6 +53,9 @@ struct ControllerNodeConfig {
   // What this controller's scenario says, compared with the MISSION.
   double target_azimuth_deg = 0.0;
   double control_period_s = 0.1;
+  // The controller's scenario, to rebuild the parameters from the MISSION;
+  // unset: the parameters given are used as they are.
+  std::optional<Scenario> scenario;
 };
 
 struct ControllerCounters {
@@ -56,6 +67,7 @@ struct ControllerCounters {
   int64_t other_run_id = 0;   // first other run seen
   bool mission_seen = false;
   bool mission_mismatch = false;
+  bool mission_applied = false;  // parameters rebuilt from the MISSION
 };
 
 class ControllerNode {
@@ -76,11 +88,14 @@ class ControllerNode {
   template <class Part>
   void on_part(const char* channel, const bridge::Decoded<bridge::InRun<Part>>& d,
                bool is_sonar, int64_t now_us);
-  void on_mission(const void* data, size_t size);
+  void on_mission(const void* data, size_t size, int64_t now_us);
   void on_sim_event(const void* data, size_t size);
   // False if a message of run `id` (tick `tick`, -1 if none) is not ours.
   bool follow(int64_t id, int64_t tick, const char* what);
   void drop(const char* channel, const std::string& why);
+  void apply_mission(const bridge::Mission& m);
+  // A complete tick: stepped, or held until the MISSION (lockstep).
+  void ready(const SensorFrame& f, int64_t now_us);
   void act(const SensorFrame& f, int64_t now_us);
   void publish(int64_t tick, int64_t utime, const wf_output_t& out, bool stale);
   void log(bridge::LogLine::Level l, std::string text);
@@ -93,6 +108,7 @@ class ControllerNode {
   bridge::TickAssembler assembler_;
   int64_t last_tick_ = -1, last_utime_ = 0;
   std::optional<bridge::Datagram> last_answer_;  // WHEEL_CMD of last_tick_
+  std::optional<SensorFrame> held_;               // waiting for the MISSION
   int64_t last_frame_us_ = 0, last_stop_us_ = 0;
   bool stale_ = false, finished_ = false;
   ControllerCounters counters_;

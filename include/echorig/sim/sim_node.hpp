@@ -18,7 +18,8 @@
 // (RUN_FINISHED "give-up"); that can end a run, never alter it.
 // Real time: paced by now_us, the latest command wins, and no command for
 // the command timeout stops the servos (COMMAND_TIMEOUT) until commands
-// come back (COMMAND_RESUMED).
+// come back (COMMAND_RESUMED); MISSION is re-sent every second of simulated
+// time (at least every resend_period_s), for controllers that join late.
 //
 // Run identity: every message carries config.run_id; WHEEL_CMDs of other
 // runs are ignored and counted, and the first message of another run (a

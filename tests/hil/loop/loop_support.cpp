@@ -284,6 +284,8 @@ std::optional<Recording> record_native_run(const std::string& sim_bin, const std
       auto& t = by_tick[s->tick];
       t.tick = s->tick;
       if (t.step < 0) t.step = s->step;
+    } else if (m.channel == "MISSION") {
+      if (!rec.mission) rec.mission = m;
     } else if (m.channel == "SIM_EVENT") {
       auto e = decode_as<echorig::sim_event_t>(m.data);
       if (e && e->type == echorig::sim_event_t::RUN_FINISHED && !rec.run_finished) {
@@ -363,7 +365,12 @@ std::optional<Replay> replay(const Recording& rec, const std::string& url,
       return std::nullopt;
     }
   }
+  // The run's MISSION goes with the first tick, as the sim sends it (a
+  // controller's first lockstep step waits for it).
   auto publish_tick = [&](size_t i) {
+    if (i == 0 && rec.mission)
+      lcm.publish(rec.mission->channel, rec.mission->data.data(),
+                  static_cast<unsigned>(rec.mission->data.size()));
     for (const auto& m : rec.ticks[i].sensors)
       lcm.publish(m.channel, m.data.data(), static_cast<unsigned>(m.data.size()));
   };

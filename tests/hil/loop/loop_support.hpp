@@ -108,6 +108,7 @@ struct RecordedTick {
 /// A recorded sim + controller run.
 struct Recording {
   std::vector<RecordedTick> ticks;  ///< ordered by tick, complete ticks only
+  std::optional<RawMsg> mission;       ///< the run's first MISSION (raw)
   std::optional<RawMsg> run_finished;  ///< SIM_EVENT RUN_FINISHED (raw)
   std::string finish_detail;           ///< its detail ("target", ...)
   size_t incomplete_ticks = 0;  ///< ticks missing a sensor message (dropped)
