@@ -50,10 +50,13 @@ endif()
 
 # The sped-up core against the core as it was (tests/control/reference/, the
 # old wallfollow.c under the prefix wf_ref_): bit-identical outputs and states
-# over millions of random steps and the closed-loop scenarios tick by tick.
+# over millions of random steps and the closed-loop scenarios tick by tick;
+# and against the core before the cycle-budget rework (reference/wallfollow_v2.c
+# as wf_ref2_) with every feature beyond the paper, the point goal included.
 if(TARGET echorig_core AND EXISTS ${ECHORIG_SOURCE_DIR}/src/core/world.cpp)
   echorig_add_gtest(test_control_equivalence
     SOURCES test_wallfollow_equivalence.cpp closed_loop.cpp reference/wallfollow_ref.c
+            test_wallfollow_equivalence_v2.cpp reference/wallfollow_ref2.c
     LIBS echorig::control_config echorig::core
     LABELS unit
     TIMEOUT 300)

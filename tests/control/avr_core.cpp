@@ -22,6 +22,8 @@ struct AvrCore::Impl {
   uint64_t cycles_per_ms = 0;
   uint64_t overhead = 0;
   std::map<uint32_t, uint64_t>* profile = nullptr;
+  int64_t profile_tick = -1;
+  bool profiling = false;  // profile set and this step is to be profiled
 
   // 2000 cycles one instruction at a time; cycles spent while PA0 is high
   // are charged to the instruction's byte address.
@@ -45,7 +47,7 @@ struct AvrCore::Impl {
     const uint64_t end = board->cycle() + 200 * cycles_per_ms;
     uint8_t buf[128];
     while (board->cycle() < end) {
-      if (profile) {
+      if (profiling) {
         if (!step_profiled()) return std::nullopt;
       } else if (board->run_until(board->cycle() + 2000) != 0) {
         return std::nullopt;
@@ -63,7 +65,10 @@ struct AvrCore::Impl {
   }
 };
 
-void AvrCore::set_profile(std::map<uint32_t, uint64_t>* pc_cycles) { m_->profile = pc_cycles; }
+void AvrCore::set_profile(std::map<uint32_t, uint64_t>* pc_cycles, int64_t only_tick) {
+  m_->profile = pc_cycles;
+  m_->profile_tick = only_tick;
+}
 
 AvrCore::AvrCore() : m_(std::make_unique<Impl>()) {}
 AvrCore::~AvrCore() = default;
@@ -122,7 +127,9 @@ std::optional<wf_output_t> AvrCore::step(const wf_input_t& in, uint64_t* cycles)
   const size_t n = hil_encode_sensor(&in, wire, sizeof wire);
   const auto& pin = m_->board->pins()[0];
   const uint64_t edges = pin.edges;
+  m_->profiling = m_->profile && (m_->profile_tick < 0 || m_->profile_tick == in.tick);
   auto body = m_->exchange(wire, n, HIL_T_COMMAND);
+  m_->profiling = false;
   if (!body || pin.edges != edges + 2) return std::nullopt;
   hil_frame_t f{HIL_PROTOCOL_VERSION, HIL_T_COMMAND, static_cast<uint8_t>(body->size()),
                 body->data()};

@@ -29,7 +29,8 @@ class AvrCore {
   std::optional<wf_output_t> step(const wf_input_t& in, uint64_t* cycles);
   // Profiling (slow): while set, the cycles of every instruction run with
   // PA0 high are added to (*pc_cycles)[byte address]. nullptr stops it.
-  void set_profile(std::map<uint32_t, uint64_t>* pc_cycles);
+  // only_tick >= 0: only the step of that input tick is profiled.
+  void set_profile(std::map<uint32_t, uint64_t>* pc_cycles, int64_t only_tick = -1);
 
  private:
   struct Impl;

@@ -2,9 +2,13 @@
 // build it explicitly: --target control_cycles). For each named run the
 // host core drives the World while the MCU steps the same inputs; prints
 // min / median / max cycles overall and per step, and host == AVR mismatches.
-//   control_cycles ELF [SCENARIO...]     (default: paper paper-point)
+//   control_cycles ELF [--per-tick] [--profile | --profile-tick N] [SCENARIO...]
+// (default: paper paper-point); --profile writes control_cycles.profile
+// (cycles per instruction address; --profile-tick: of that tick only);
+// --per-tick lists every tick's step and cycles.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,10 +35,17 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> names;
   bool profile = false;
+  int64_t profile_tick = -1;
+  bool per_tick = false;
   for (int i = 2; i < argc; ++i) {
-    if (std::string(argv[i]) == "--profile")
+    if (std::string(argv[i]) == "--per-tick") {
+      per_tick = true;
+    } else if (std::string(argv[i]) == "--profile") {
       profile = true;
-    else
+    } else if (std::string(argv[i]) == "--profile-tick" && i + 1 < argc) {
+      profile = true;
+      profile_tick = std::atoll(argv[++i]);
+    } else
       names.push_back(argv[i]);
   }
   std::map<uint32_t, uint64_t> pcs;
@@ -47,7 +58,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "control_cycles: %s\n", err.c_str());
       return 1;
     }
-    if (profile) mcu->set_profile(&pcs);
+    if (profile) mcu->set_profile(&pcs, profile_tick);
     const AvrLoopResult r = run_with_avr(named_scenario(n), *mcu);
     if (!r.error.empty()) {
       std::fprintf(stderr, "control_cycles: %s: %s\n", n.c_str(), r.error.c_str());
@@ -61,6 +72,9 @@ int main(int argc, char** argv) {
     std::map<int, std::vector<uint32_t>> by;
     for (size_t i = 0; i < r.cycles.size(); ++i) by[r.step[i]].push_back(r.cycles[i]);
     for (auto& [s, v] : by) print_stats(("step " + std::to_string(s)).c_str(), v);
+    if (per_tick)
+      for (size_t i = 0; i < r.cycles.size(); ++i)
+        std::printf("  tick %5zu step %d cycles %5u\n", i, r.step[i], r.cycles[i]);
     if (r.mismatches) rc = 1;
   }
   if (profile) {
