@@ -94,6 +94,22 @@ static uint32_t wf_mul16(uint16_t a, uint16_t b) {
   return (uint32_t)a * b;
 }
 
+/* (uint16_t)(x >> s) for a constant 8 <= s <= 16, from the high word and
+ * the second byte: avr-gcc -Os shifts a 32-bit value by a constant that is
+ * not a multiple of 8 one bit at a time in a loop (7 cycles a bit). */
+#define WF_BITS(x, s)                                              \
+  ((uint16_t)((uint16_t)((uint16_t)((x) >> 16) << (16 - (s))) |    \
+              (uint8_t)((uint8_t)((x) >> 8) >> ((s) - 8))))
+
+/* (uint16_t)((a * b) >> 15): a Q15 product. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static uint16_t wf_mul_q15(uint16_t a, uint16_t b) {
+  uint32_t x = wf_mul16(a, b);
+  return WF_BITS(x, 15);
+}
+
 /* Rounded divisions (to nearest, halves away from zero, as
  * (num + den / 2) / den for num >= 0 and -((-num + den / 2) / den) below 0)
  * are done by wf_udiv on the magnitude, with den / 2 = den >> 1; the sign is
@@ -192,10 +208,10 @@ static uint16_t wf_angle_add(uint16_t a, int16_t delta) {
 /* sin(pi/2 z) for z in Q15 (0..32768), in Q14: the least-squares odd
  * polynomial z (A - z^2 (B - C z^2)), |error| < 1.7e-4 (0.01 deg). */
 static uint16_t wf_sin_quarter_q14(uint16_t z) {
-  uint16_t z2 = (uint16_t)(wf_mul16(z, z) >> 15);
-  uint16_t t = (uint16_t)(10530u - (uint16_t)(wf_mul16(z2, 1187u) >> 15));
-  t = (uint16_t)(25730u - (uint16_t)(wf_mul16(z2, t) >> 15));
-  t = (uint16_t)(wf_mul16(z, t) >> 15);
+  uint16_t z2 = wf_mul_q15(z, z);
+  uint16_t t = (uint16_t)(10530u - wf_mul_q15(z2, 1187u));
+  t = (uint16_t)(25730u - wf_mul_q15(z2, t));
+  t = wf_mul_q15(z, t);
   return t > 16384u ? 16384u : t;
 }
 
@@ -204,11 +220,13 @@ static uint16_t wf_sin_quarter_q14(uint16_t z) {
 static void wf_sincos(uint16_t az, int16_t *east, int16_t *north) {
   uint8_t q = 0;
   uint16_t z, sn, cs;
+  uint32_t x;
   while (az >= 900u) {
     az = (uint16_t)(az - 900u);
     ++q;
   }
-  z = (uint16_t)(wf_mul16(az, 37283u) >> 10); /* az * 32768 / 900 */
+  x = wf_mul16(az, 37283u);
+  z = WF_BITS(x, 10); /* az * 32768 / 900 */
   sn = wf_sin_quarter_q14(z);
   cs = wf_sin_quarter_q14((uint16_t)(32768u - z));
   switch (q) {
@@ -225,12 +243,17 @@ static void wf_sincos(uint16_t az, int16_t *east, int16_t *north) {
 static uint16_t wf_bearing(int16_t dx, int16_t dy) {
   uint16_t ax = (uint16_t)(dx < 0 ? -dx : dx), ay = (uint16_t)(dy < 0 ? -dy : dy);
   uint16_t mn = ax < ay ? ax : ay, mx = ax < ay ? ay : ax, t, u, w, a;
+  uint32_t x;
   if (mx == 0u) return 0;
   t = (uint16_t)wf_udiv((uint32_t)mn << 14, mx); /* Q14, 0..16384 */
-  u = (uint16_t)(wf_mul16(t, (uint16_t)(16384u - t)) >> 14);   /* t (1 - t) */
-  w = (uint16_t)(8973u + (uint16_t)(wf_mul16(2431u, t) >> 14)); /* Q6 ddeg */
-  a = (uint16_t)((wf_mul16(450u, t) + 8192u) >> 14);
-  a = (uint16_t)(a + (uint16_t)((wf_mul16(u, w) + 524288u) >> 20));
+  x = wf_mul16(t, (uint16_t)(16384u - t));
+  u = WF_BITS(x, 14); /* t (1 - t) */
+  x = wf_mul16(2431u, t);
+  w = (uint16_t)(8973u + WF_BITS(x, 14)); /* Q6 ddeg */
+  x = wf_mul16(450u, t) + 8192u;
+  a = WF_BITS(x, 14);
+  x = wf_mul16(u, w) + 524288u;
+  a = (uint16_t)(a + (uint16_t)((uint16_t)(x >> 16) >> 4));
   if (ax > ay) a = (uint16_t)(900u - a);
   if (dy < 0) a = (uint16_t)(1800u - a);
   if (dx < 0) a = (uint16_t)(3600u - a);
@@ -372,32 +395,54 @@ void wf_output_stop(wf_output_t *out) {
   out->v2_mrad_s = 0;
 }
 
-/* Inverse servo curve: wheel speed (mrad/s) -> pulse (us), linear between
- * knots, clamped at the ends (the servo's saturation). */
-static uint16_t wf_curve_pulse(const wf_curve_t *c, int16_t w) {
-  uint8_t lo = 0, hi = (uint8_t)(c->n - 1u), mid;
-  int16_t w0;
+/* floor(n / d) for a quotient below 256 (n < 256 d) and d <= 32768: the
+ * restoring division of wf_udiv, 8 steps on a 16-bit remainder that stays
+ * below d (so its shift never carries out). */
+static uint8_t wf_udiv8(uint32_t n, uint16_t d) {
+  uint16_t r = (uint16_t)(n >> 8); /* < d */
+  uint8_t b = (uint8_t)n, k = 8;
+  do {
+    r = (uint16_t)(r << 1);
+    if (b & 0x80u) r |= 1u;
+    b = (uint8_t)(b << 1);
+    if (r >= d) {
+      r = (uint16_t)(r - d);
+      b |= 1u;
+    }
+  } while (--k);
+  return b;
+}
+
+/* Inverse servo curve: wheel speed (mrad/s, saturated to int16 first) ->
+ * pulse (us), linear between knots, clamped at the ends (the servo's
+ * saturation). */
+static uint16_t wf_curve_pulse(const wf_curve_t *c, int32_t w32) {
+  const int16_t *k = c->wheel_mrad_s;
+  uint8_t lo = 0, hi = (uint8_t)(c->n - 1u);
+  int16_t w, w0;
   uint16_t p0, p1, a, den, dp, q;
-  if (w <= c->wheel_mrad_s[0]) return c->pulse_us[0];
-  if (w >= c->wheel_mrad_s[hi]) return c->pulse_us[hi];
-  /* wheel_mrad_s[lo] <= w < wheel_mrad_s[hi]: the knot pair around w */
-  while ((uint8_t)(hi - lo) > 1u) {
-    mid = (uint8_t)((lo + hi) >> 1);
-    if (w < c->wheel_mrad_s[mid])
-      hi = mid;
-    else
-      lo = mid;
-  }
-  w0 = c->wheel_mrad_s[lo];
+  uint32_t n;
+  /* outside int16: beyond the end knots (which are int16) */
+  if ((uint16_t)((uint32_t)(w32 + 32768) >> 16) != 0u) return c->pulse_us[w32 < 0 ? 0 : hi];
+  w = (int16_t)w32;
+  if (w <= k[0]) return c->pulse_us[0];
+  if (w >= k[hi]) return c->pulse_us[hi];
+  /* k[0] < w < k[hi]: the knot pair around w, k[lo] <= w < k[lo + 1]
+   * (the speeds ascend; the walk ends at hi at the latest) */
+  while (w >= k[lo + 1u]) ++lo;
+  hi = (uint8_t)(lo + 1u);
+  w0 = k[lo];
   p0 = c->pulse_us[lo];
   p1 = c->pulse_us[hi];
   /* p0 + (w - w0) * (p1 - p0) / (w1 - w0), rounded: 0 <= w - w0 < w1 - w0
    * <= 65535, |p1 - p0| <= 2000; the sign of the product is that of
-   * p1 - p0 (a zero product rounds to 0 either way). */
+   * p1 - p0 (a zero product rounds to 0 either way). The quotient is at
+   * most |p1 - p0|: below 256 (the usual calibration) 8 division steps. */
   a = (uint16_t)((uint16_t)w - (uint16_t)w0);
-  den = (uint16_t)((uint16_t)c->wheel_mrad_s[hi] - (uint16_t)w0);
+  den = (uint16_t)((uint16_t)k[hi] - (uint16_t)w0);
   dp = (uint16_t)(p1 >= p0 ? p1 - p0 : p0 - p1);
-  q = (uint16_t)wf_udiv(wf_mul16(a, dp) + (den >> 1), den);
+  n = wf_mul16(a, dp) + (den >> 1);
+  q = dp < 256u && den <= 0x8000u ? wf_udiv8(n, den) : (uint16_t)wf_udiv(n, den);
   return (uint16_t)(p1 >= p0 ? p0 + q : p0 - q);
 }
 
@@ -407,9 +452,10 @@ static uint16_t wf_curve_pulse(const wf_curve_t *c, int16_t w) {
 static uint32_t wf_wheel_term(const wf_state_t *s, const wf_params_t *p, uint16_t av2) {
   uint32_t n = 2u * wf_mul16(p->half_track_um, av2) + (uint32_t)(p->wheel_radius_um >> 1);
   uint16_t r = p->wheel_radius_um, q;
-  uint32_t rem;
+  uint32_t rem, n2;
   if (s->k2br_q12 == 0u) return wf_udiv(n, r);
-  q = (uint16_t)(wf_mul16(av2, s->k2br_q12) >> 12);
+  n2 = wf_mul16(av2, s->k2br_q12);
+  q = WF_BITS(n2, 12);
   rem = n - wf_mul16(q, r);
   while (rem >= r) {
     rem -= r;
@@ -421,10 +467,8 @@ static uint32_t wf_wheel_term(const wf_state_t *s, const wf_params_t *p, uint16_
 /* Wheel speeds (mrad/s, forward positive) -> out. */
 static void wf_wheels(const wf_params_t *p, int32_t left, int32_t right, uint8_t step,
                       wf_output_t *out) {
-  left = wf_clamp32(left, -32768, 32767);
-  right = wf_clamp32(right, -32768, 32767);
-  out->left_pulse_us = wf_curve_pulse(&p->left, (int16_t)left);
-  out->right_pulse_us = wf_curve_pulse(&p->right, (int16_t)right);
+  out->left_pulse_us = wf_curve_pulse(&p->left, left);
+  out->right_pulse_us = wf_curve_pulse(&p->right, right);
   out->step = step;
 }
 
@@ -612,8 +656,24 @@ static int wf_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_
 __attribute__((noinline))
 #endif
 static int16_t wf_q10_mm(int32_t x) {
-  int32_t m = x >= 0 ? (int32_t)((uint32_t)x >> 10) : -(int32_t)((uint32_t)(-x) >> 10);
-  return (int16_t)wf_clamp32(m, -WF_POINT_MAX_MM, WF_POINT_MAX_MM);
+  uint32_t u = x >= 0 ? (uint32_t)x : 0u - (uint32_t)x;
+  uint16_t m = u >= ((uint32_t)WF_POINT_MAX_MM + 1u) << 10 ? (uint16_t)WF_POINT_MAX_MM
+                                                           : WF_BITS(u, 10);
+  return x >= 0 ? (int16_t)m : (int16_t)-(int16_t)m;
+}
+
+/* acc + ds * ((h * c + 8192) >> 14) (an arithmetic shift), |ds| < 2^14,
+ * |c| <= 16384, wrapping as int32 addition does on every target: on the
+ * magnitudes with 16x16-bit products; a negative h c rounds as
+ * (8192 - |h c|) >> 14 = -((|h c| + 8191) >> 14). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static int32_t wf_pose_add(int32_t acc, int16_t ds, uint16_t h, int16_t c) {
+  uint32_t x = wf_mul16(h, (uint16_t)(c < 0 ? -c : c)) + (c < 0 ? 8191u : 8192u);
+  uint32_t d = wf_mul16((uint16_t)(ds < 0 ? -ds : ds), WF_BITS(x, 14));
+  if ((c < 0) != (ds < 0)) return (int32_t)((uint32_t)acc - d);
+  return (int32_t)((uint32_t)acc + d);
 }
 
 /* Dead reckoning (the paper's further work): the travel of the axle centre
@@ -639,22 +699,28 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   if (ds == 0) return;
   ds = wf_clamp32(ds, -16383, 16383);
   wf_sincos(wf_angle_add(in->azimuth_ddeg, (int16_t)(-(daz / 2))), &e, &n);
-  s->x_q10 += ds * (((int32_t)p->half_tick_q10 * e + 8192) >> 14);
-  s->y_q10 += ds * (((int32_t)p->half_tick_q10 * n + 8192) >> 14);
+  s->x_q10 = wf_pose_add(s->x_q10, (int16_t)ds, p->half_tick_q10, e);
+  s->y_q10 = wf_pose_add(s->y_q10, (int16_t)ds, p->half_tick_q10, n);
 }
 
-/* Target minus the estimated position (mm) and its squared length. */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
-static uint32_t wf_to_target(const wf_state_t *s, const wf_params_t *p, int16_t *dx,
-                             int16_t *dy) {
+/* The point goal's view of one tick, computed once by wf_step after the
+ * pose update: the estimated position (mm), the target minus it and its
+ * squared length. */
+typedef struct {
+  int16_t x_mm, y_mm;
+  int16_t dx, dy; /* |.| < 2 WF_POINT_MAX_MM */
+  uint32_t d2;
+} wf_goal_t;
+
+static void wf_to_target(const wf_state_t *s, const wf_params_t *p, wf_goal_t *g) {
   uint16_t ax, ay;
-  *dx = (int16_t)(p->target_x_mm - wf_q10_mm(s->x_q10)); /* |.| < 2 WF_POINT_MAX_MM */
-  *dy = (int16_t)(p->target_y_mm - wf_q10_mm(s->y_q10));
-  ax = (uint16_t)(*dx < 0 ? -*dx : *dx);
-  ay = (uint16_t)(*dy < 0 ? -*dy : *dy);
-  return wf_mul16(ax, ax) + wf_mul16(ay, ay);
+  g->x_mm = wf_q10_mm(s->x_q10);
+  g->y_mm = wf_q10_mm(s->y_q10);
+  g->dx = (int16_t)(p->target_x_mm - g->x_mm);
+  g->dy = (int16_t)(p->target_y_mm - g->y_mm);
+  ax = (uint16_t)(g->dx < 0 ? -g->dx : g->dx);
+  ay = (uint16_t)(g->dy < 0 ? -g->dy : g->dy);
+  g->d2 = wf_mul16(ax, ax) + wf_mul16(ay, ay);
 }
 
 /* The potential-field approach (Ge & Cui's attractive potential
@@ -666,9 +732,8 @@ static uint32_t wf_to_target(const wf_state_t *s, const wf_params_t *p, int16_t 
  * than the turning radius). Obstacles are the Steps 2-3's business (their
  * repulsion is the wall following). */
 static void wf_approach(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
-                        int16_t dx, int16_t dy, uint32_t d2, uint8_t step,
-                        wf_output_t *out) {
-  int16_t err = wf_angle_diff(wf_bearing(dx, dy), in->azimuth_ddeg);
+                        const wf_goal_t *g, uint8_t step, wf_output_t *out) {
+  int16_t err = wf_angle_diff(wf_bearing(g->dx, g->dy), in->azimuth_ddeg);
   int32_t v2, u = p->step1_v1_mrad_s, lo = p->step2_v1_mrad_s;
   if (err > WF_PF_PIVOT_DDEG || err < -WF_PF_PIVOT_DDEG) {
     wf_drive(s, p, 0, err > 0 ? -(int32_t)p->turn_v2_mrad_s : p->turn_v2_mrad_s,
@@ -677,14 +742,17 @@ static void wf_approach(const wf_state_t *s, const wf_params_t *p, const wf_inpu
   }
   v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
                   -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
-  if (d2 < (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && u > lo)
-    u = lo + (int32_t)((wf_mul16((uint16_t)(u - lo), (uint16_t)(d2 >> 2)) >> 14));
+  if (g->d2 < (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && u > lo) {
+    uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)g->d2 >> 2));
+    u = lo + (int32_t)WF_BITS(x, 14);
+  }
   wf_drive(s, p, u, v2, (uint8_t)(step | WF_CENTRE), out);
 }
 
 /* A hit (Eq. 6): count it, remember H and |T - H|^2 (point goal). 0 when
  * max_hits is exceeded (then out is the safe stop). */
-static int wf_hit(wf_state_t *s, const wf_params_t *p, wf_output_t *out) {
+static int wf_hit(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g,
+                  wf_output_t *out) {
   if (s->hits < 255u) ++s->hits;
   if (p->max_hits && s->hits > p->max_hits) { /* bounded: safe stop */
     wf_enter(s, WF_STEP_STOPPED);
@@ -693,10 +761,9 @@ static int wf_hit(wf_state_t *s, const wf_params_t *p, wf_output_t *out) {
     return 0;
   }
   if (WF_IS_POINT(p)) {
-    int16_t dx, dy;
-    s->hit_d2 = wf_to_target(s, p, &dx, &dy);
-    s->hit_x_mm = wf_q10_mm(s->x_q10);
-    s->hit_y_mm = wf_q10_mm(s->y_q10);
+    s->hit_d2 = g->d2;
+    s->hit_x_mm = g->x_mm;
+    s->hit_y_mm = g->y_mm;
   }
   wf_enter(s, WF_STEP_ALIGN);
   out->events |= WF_EVENT_HIT;
@@ -709,12 +776,10 @@ static int wf_hit(wf_state_t *s, const wf_params_t *p, wf_output_t *out) {
  * The side of the line is the sign of (P - H) x (T - H); the line is met
  * when that sign flips (or is 0) after the robot has been off it, and
  * "closer" is |T - P|^2 < |T - H|^2 (1 - 1/16). */
-static int wf_line_met(wf_state_t *s, const wf_params_t *p) {
-  int16_t dx, dy;
-  uint32_t d2 = wf_to_target(s, p, &dx, &dy);
+static int wf_line_met(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g) {
   /* all within +-WF_POINT_MAX_MM: the differences fit 16 bits */
-  int16_t px = (int16_t)(wf_q10_mm(s->x_q10) - s->hit_x_mm);
-  int16_t py = (int16_t)(wf_q10_mm(s->y_q10) - s->hit_y_mm);
+  int16_t px = (int16_t)(g->x_mm - s->hit_x_mm);
+  int16_t py = (int16_t)(g->y_mm - s->hit_y_mm);
   int16_t tx = (int16_t)(p->target_x_mm - s->hit_x_mm), ty = (int16_t)(p->target_y_mm - s->hit_y_mm);
   int32_t a = (int32_t)px * ty, b = (int32_t)py * tx; /* (P-H) x (T-H) = a - b */
   if (!(s->flags2 & WF_G_SIDE)) {
@@ -722,7 +787,7 @@ static int wf_line_met(wf_state_t *s, const wf_params_t *p) {
     return 0;
   }
   if ((s->flags2 & WF_G_SIDE_POS) ? a > b : a < b) return 0;
-  return d2 < s->hit_d2 - (s->hit_d2 >> 4);
+  return g->d2 < s->hit_d2 - (s->hit_d2 >> 4);
 }
 
 /* Straight drive toward target_az with the compass heading hold (Step 1 and
@@ -740,12 +805,12 @@ static void wf_drive_to_target(const wf_state_t *s, const wf_params_t *p,
 
 /* Step 1 and Step 4's drive on: an obstacle ahead is a hit (Eq. 6), else
  * toward the target. */
-static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, int16_t dx,
-                  int16_t dy, uint32_t d2, uint8_t step, wf_output_t *out) {
+static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                  const wf_goal_t *g, uint8_t step, wf_output_t *out) {
   if (wf_obstacle_ahead(s, in)) {
-    wf_hit(s, p, out);
+    wf_hit(s, p, g, out);
   } else if (WF_IS_POINT(p)) {
-    wf_approach(s, p, in, dx, dy, d2, step, out);
+    wf_approach(s, p, in, g, step, out);
   } else {
     wf_drive_to_target(s, p, in, step, out);
   }
@@ -803,8 +868,9 @@ static void wf_step_align(wf_state_t *s, const wf_params_t *p, const wf_input_t 
 
 /* Step 3's end: the paper's leave heading (area goal) or the H-T line
  * (point goal). */
-static int wf_follow_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *in) {
-  if (WF_IS_POINT(p)) return wf_line_met(s, p);
+static int wf_follow_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                          const wf_goal_t *g) {
+  if (WF_IS_POINT(p)) return wf_line_met(s, p, g);
   return wf_heading_reached(s, p, in->azimuth_ddeg, s->leave_az_ddeg);
 }
 
@@ -832,7 +898,7 @@ static int32_t wf_pd_case(const wf_params_t *p, int16_t f, int16_t r, int32_t *k
 
 /* Step 3, Eq. 8 (U3/U5 for the obstacle on the right, U4/U6 mirrored). */
 static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
-                           int16_t daz, wf_output_t *out) {
+                           int16_t daz, const wf_goal_t *g, wf_output_t *out) {
   int right = p->wall_side == WF_SIDE_RIGHT;
   uint16_t front = wf_side_mm(s, p, in->echo_us[right ? WF_U3 : WF_U4]);
   uint16_t rear = wf_side_mm(s, p, in->echo_us[right ? WF_U5 : WF_U6]);
@@ -841,7 +907,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
   int16_t lim = p->v2_limit_mrad_s;
   int32_t e, de, kp, kd, v2;
 
-  if (wf_follow_done(s, p, in)) {
+  if (wf_follow_done(s, p, in, g)) {
     wf_enter(s, WF_STEP_LEAVE);
     out->events |= WF_EVENT_LEAVE;
     wf_stop_in_step(WF_STEP_LEAVE, out); /* "the robot stops and rotates" */
@@ -876,9 +942,10 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
     if (diff >= WF_ANGLE_GUARD_MM && v2 < 0) v2 = 0;
     if (-diff >= WF_ANGLE_GUARD_MM && v2 > 0) v2 = 0;
   } else if (front != WF_NONE16) {
-    /* a constant divisor: the compiler shifts (with the round-toward-zero
-     * fix-up, so a negative limit divides as before) */
-    int32_t blind = -(int32_t)p->v2_limit_mrad_s / WF_BLIND_TURN_DIV;
+    /* a 16-bit division by a constant: the compiler shifts (with the
+     * round-toward-zero fix-up, so a negative limit divides as before);
+     * a 32-bit one calls the library's division */
+    int32_t blind = -(int32_t)(int16_t)(p->v2_limit_mrad_s / WF_BLIND_TURN_DIV);
     if (v2 < blind) v2 = blind;
   }
   if (!right) v2 = -v2;
@@ -897,10 +964,9 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
 /* Step 4: turn toward the target (target_az, or the bearing of the target
  * point), away from the obstacle, then drive on as in Step 1. */
 static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
-                          int16_t daz, int16_t dx, int16_t dy, uint32_t d2,
-                          wf_output_t *out) {
+                          int16_t daz, const wf_goal_t *g, wf_output_t *out) {
   if (!(s->flags & WF_F_DRIVE)) {
-    uint16_t goal = WF_IS_POINT(p) ? wf_bearing(dx, dy) : p->target_az_ddeg;
+    uint16_t goal = WF_IS_POINT(p) ? wf_bearing(g->dx, g->dy) : p->target_az_ddeg;
     s->turned_ddeg = wf_add_turn(s->turned_ddeg, daz);
     if (wf_heading_reached(s, p, in->azimuth_ddeg, goal)) {
       s->flags |= WF_F_DRIVE;
@@ -913,7 +979,7 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
       return;
     }
   }
-  wf_go(s, p, in, dx, dy, d2, WF_STEP_LEAVE, out);
+  wf_go(s, p, in, g, WF_STEP_LEAVE, out);
 }
 
 /* Point goal: within tolerance of the target -> stop for good. */
@@ -925,8 +991,8 @@ static int wf_arrived(wf_state_t *s, const wf_params_t *p, uint32_t d2, wf_outpu
 }
 
 void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_output_t *out) {
-  int16_t daz = 0, dx = 0, dy = 0;
-  uint32_t d2 = 0;
+  int16_t daz = 0;
+  wf_goal_t g = {0, 0, 0, 0, 0};
   if (!out) return;
   wf_output_stop(out);
   if (!s || !p || !in) return;
@@ -935,21 +1001,21 @@ void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_outpu
   if (s->flags & WF_F_PREV_AZ) daz = wf_angle_diff(in->azimuth_ddeg, s->prev_az_ddeg);
   if (WF_IS_POINT(p)) {
     wf_pose_update(s, p, in, daz);
-    d2 = wf_to_target(s, p, &dx, &dy);
-    if (wf_arrived(s, p, d2, out)) return;
+    wf_to_target(s, p, &g);
+    if (wf_arrived(s, p, g.d2, out)) return;
   }
   switch (s->step) {
     case WF_STEP_TO_TARGET:
-      wf_go(s, p, in, dx, dy, d2, WF_STEP_TO_TARGET, out);
+      wf_go(s, p, in, &g, WF_STEP_TO_TARGET, out);
       break;
     case WF_STEP_ALIGN:
       wf_step_align(s, p, in, daz, out);
       break;
     case WF_STEP_FOLLOW:
-      wf_step_follow(s, p, in, daz, out);
+      wf_step_follow(s, p, in, daz, &g, out);
       break;
     case WF_STEP_LEAVE:
-      wf_step_leave(s, p, in, daz, dx, dy, d2, out);
+      wf_step_leave(s, p, in, daz, &g, out);
       break;
     default:
       wf_enter(s, WF_STEP_STOPPED);
