@@ -125,7 +125,12 @@ static int32_t wf_round_div8(int32_t num) {
 }
 
 /* (a * b) / 65536 rounded to nearest (halves away from zero), saturated to +-0x7FFFFFFF; pure
- * 32-bit arithmetic (16x16 partial products), identical on every target. */
+ * 32-bit arithmetic (16x16 partial products), identical on every target.
+ * Not inlined: its callers' fast paths would otherwise save all the
+ * registers this general path needs on every call. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 static int32_t wf_mul_q16(int32_t a, int32_t b) {
   uint32_t ua, ub, r, t;
   uint16_t ah, al, bh, bl; /* 16-bit halves: 16x16->32 products on the AVR */
@@ -165,6 +170,20 @@ static int32_t wf_mul_q16(int32_t a, int32_t b) {
   if (t > 0x7FFFFFFFu - r) return neg ? -0x7FFFFFFFL : 0x7FFFFFFFL;
   r += t;
   return neg ? -(int32_t)r : (int32_t)r;
+}
+
+/* wf_mul_q16(k, x * 100): Eq. 8's term (gains are rad/s per cm, e in mm,
+ * v2 in mrad/s). For 0 <= k < 2^16 and |x| < 2^15 (every checked gain
+ * below 1.0 and every e of checked params) the two partial products of
+ * wf_mul_q16 that are not zero, without its saturation (never reached). */
+static int32_t wf_pd_term(int32_t k, int32_t x) {
+  if ((uint32_t)k < 0x10000u && x > -32768 && x < 32768) {
+    uint32_t m = wf_mul16((uint16_t)(x < 0 ? -x : x), 100u), r;
+    r = (wf_mul16((uint16_t)k, (uint16_t)m) + 0x8000u) >> 16;
+    r += wf_mul16((uint16_t)k, (uint16_t)(m >> 16));
+    return x < 0 ? -(int32_t)r : (int32_t)r;
+  }
+  return wf_mul_q16(k, x * 100);
 }
 
 /* Signed angle a - b wrapped to (-1800, 1800] ddeg. a, b are 0..3599 in
@@ -428,8 +447,15 @@ static uint16_t wf_curve_pulse(const wf_curve_t *c, int32_t w32) {
   if (w <= k[0]) return c->pulse_us[0];
   if (w >= k[hi]) return c->pulse_us[hi];
   /* k[0] < w < k[hi]: the knot pair around w, k[lo] <= w < k[lo + 1]
-   * (the speeds ascend; the walk ends at hi at the latest) */
-  while (w >= k[lo + 1u]) ++lo;
+   * (the speeds ascend): a walk from the first or the middle knot, which
+   * ends at hi at the latest */
+  {
+    const int16_t *kk = k + 1;
+    lo = (uint8_t)(hi >> 1);
+    if (w >= k[lo]) kk += lo; /* lo >= 1 here: w < k[hi] and k[0] < w */
+    while (w >= *kk) ++kk;
+    lo = (uint8_t)(kk - k - 1);
+  }
   hi = (uint8_t)(lo + 1u);
   w0 = k[lo];
   p0 = c->pulse_us[lo];
@@ -446,11 +472,12 @@ static uint16_t wf_curve_pulse(const wf_curve_t *c, int32_t w32) {
   return (uint16_t)(p1 >= p0 ? p0 + q : p0 - q);
 }
 
-/* round(2 b |v2| / r) = floor((2 b |v2| + r / 2) / r) for |v2| <= 10000:
+/* round(2 b |v2| / r) = floor((2 b |v2| + r / 2) / r) for |v2| <= 10000
+ * (2 |v2| fits 16 bits):
  * the estimate |v2| k2br / 4096 is at most 4 below the quotient (k2br is
  * floored, the rounding adds < 1), so a few subtractions finish it. */
 static uint32_t wf_wheel_term(const wf_state_t *s, const wf_params_t *p, uint16_t av2) {
-  uint32_t n = 2u * wf_mul16(p->half_track_um, av2) + (uint32_t)(p->wheel_radius_um >> 1);
+  uint32_t n = wf_mul16(p->half_track_um, (uint16_t)(av2 << 1)) + (p->wheel_radius_um >> 1);
   uint16_t r = p->wheel_radius_um, q;
   uint32_t rem, n2;
   if (s->k2br_q12 == 0u) return wf_udiv(n, r);
@@ -518,18 +545,19 @@ static void wf_stop_in_step(uint8_t step, wf_output_t *out) {
  * reciprocal is floored, echo < 65536, the rounding adds < 1); a few
  * subtractions finish it. */
 static uint16_t wf_range_mm(const wf_state_t *s, const wf_params_t *p, uint16_t echo) {
-  uint16_t c = p->echo_us_per_cm, q;
-  uint32_t n, rem;
+  uint16_t c = p->echo_us_per_cm, q, rem;
   if (echo == WF_NO_ECHO) return WF_NONE16;
-  n = ((uint32_t)echo << 3) + ((uint32_t)echo << 1) + (uint32_t)(c >> 1);
   if (s->mm_recip == 0u) { /* c < 11: not the paper's case */
-    rem = wf_udiv(n, c);
-    return (uint16_t)(rem > WF_FAR_MM ? WF_FAR_MM : rem);
+    uint32_t n = ((uint32_t)echo << 3) + ((uint32_t)echo << 1) + (uint32_t)(c >> 1);
+    n = wf_udiv(n, c);
+    return (uint16_t)(n > WF_FAR_MM ? WF_FAR_MM : n);
   }
   q = (uint16_t)(wf_mul16(echo, s->mm_recip) >> 16);
-  rem = n - wf_mul16(q, c);
+  /* the remainder 10 echo + c/2 - q c is below 3 c < 65536: exact in
+   * 16-bit arithmetic (mod 2^16) */
+  rem = (uint16_t)((uint16_t)(echo * 10u) + (uint16_t)(c >> 1) - (uint16_t)(q * (unsigned)c));
   while (rem >= c) {
-    rem -= c;
+    rem = (uint16_t)(rem - c);
     ++q;
   }
   return q > WF_FAR_MM ? (uint16_t)WF_FAR_MM : q;
@@ -542,13 +570,10 @@ static uint16_t wf_side_mm(const wf_state_t *s, const wf_params_t *p, uint16_t e
 }
 
 static int wf_input_valid(const wf_input_t *in) {
-  uint8_t i;
+  const uint16_t *e = in->echo_us, *end = e + WF_SONAR_COUNT;
   if (in->azimuth_ddeg >= 3600u) return 0;
-  for (i = 0; i < WF_SONAR_COUNT; ++i) {
-    uint16_t e = in->echo_us[i];
-    if (e == WF_NO_ECHO) continue;
-    if (e < 1u || e > WF_ECHO_MAX_US) return 0;
-  }
+  for (; e != end; ++e) /* 1..WF_ECHO_MAX_US <=> e - 1 < WF_ECHO_MAX_US */
+    if ((uint16_t)(*e - 1u) >= WF_ECHO_MAX_US && *e != WF_NO_ECHO) return 0;
   return 1;
 }
 
@@ -929,8 +954,8 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
   e = wf_pd_case(p, f, r, &kp, &kd);
   de = (s->flags & WF_F_E_PREV) && rear != WF_NONE16 ? e - s->e_prev_mm : 0;
   /* gains are rad/s per cm: v2 [mrad/s] = k * e_mm * 100 */
-  v2 = wf_mul_q16(kp, e * 100);
-  if (de) v2 += wf_mul_q16(kd, de * 100);
+  v2 = wf_pd_term(kp, e);
+  if (de) v2 += wf_pd_term(kd, de);
   v2 = wf_clamp32(v2, -(int32_t)lim, (int32_t)lim);
   /* Angle guard: never turn further toward (away from) the wall once the
    * front is WF_ANGLE_GUARD_MM closer (farther) than the rear. With the
