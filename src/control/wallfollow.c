@@ -511,8 +511,10 @@ static void wf_wheels(const wf_params_t *p, int32_t left, int32_t right, uint8_t
 static void wf_drive(const wf_state_t *s, const wf_params_t *p, int32_t v1, int32_t v2,
                      uint8_t step, wf_output_t *out) {
   int32_t other;
-  v1 = wf_clamp32(v1, -10000, 10000);
-  v2 = wf_clamp32(v2, -10000, 10000);
+  if (v1 < -10000) v1 = -10000; /* inline: a call passes three int32 */
+  if (v1 > 10000) v1 = 10000;
+  if (v2 < -10000) v2 = -10000;
+  if (v2 > 10000) v2 = 10000;
   other = (int32_t)wf_wheel_term(s, p, (uint16_t)(v2 < 0 ? -v2 : v2));
   if (step & WF_CENTRE) {
     other = (int32_t)((uint32_t)other >> 1);
@@ -1015,9 +1017,15 @@ static int wf_arrived(wf_state_t *s, const wf_params_t *p, uint32_t d2, wf_outpu
   return 1;
 }
 
+/* Not inlined into the caller (link-time optimisation would put it in the
+ * firmware's main loop, whose many live values push wf_step's onto the
+ * stack). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_output_t *out) {
   int16_t daz = 0;
-  wf_goal_t g = {0, 0, 0, 0, 0};
+  wf_goal_t g; /* point goal only (the area goal never reads it) */
   if (!out) return;
   wf_output_stop(out);
   if (!s || !p || !in) return;
