@@ -436,9 +436,10 @@ static uint8_t wf_udiv8(uint32_t n, uint16_t d) {
  * pulse (us), linear between knots, clamped at the ends (the servo's
  * saturation). */
 static uint16_t wf_curve_pulse(const wf_curve_t *c, int32_t w32) {
-  const int16_t *k = c->wheel_mrad_s;
-  uint8_t lo = 0, hi = (uint8_t)(c->n - 1u);
-  int16_t w, w0;
+  const int16_t *k = c->wheel_mrad_s, *kk;
+  const uint16_t *pp;
+  uint8_t hi = (uint8_t)(c->n - 1u), mid;
+  int16_t w;
   uint16_t p0, p1, a, den, dp, q;
   uint32_t n;
   /* outside int16: beyond the end knots (which are int16) */
@@ -446,26 +447,22 @@ static uint16_t wf_curve_pulse(const wf_curve_t *c, int32_t w32) {
   w = (int16_t)w32;
   if (w <= k[0]) return c->pulse_us[0];
   if (w >= k[hi]) return c->pulse_us[hi];
-  /* k[0] < w < k[hi]: the knot pair around w, k[lo] <= w < k[lo + 1]
-   * (the speeds ascend): a walk from the first or the middle knot, which
-   * ends at hi at the latest */
-  {
-    const int16_t *kk = k + 1;
-    lo = (uint8_t)(hi >> 1);
-    if (w >= k[lo]) kk += lo; /* lo >= 1 here: w < k[hi] and k[0] < w */
-    while (w >= *kk) ++kk;
-    lo = (uint8_t)(kk - k - 1);
-  }
-  hi = (uint8_t)(lo + 1u);
-  w0 = k[lo];
-  p0 = c->pulse_us[lo];
-  p1 = c->pulse_us[hi];
+  /* k[0] < w < k[hi]: the knot pair around w, kk[-1] <= w < kk[0] (the
+   * speeds ascend): a walk from the first or the middle knot, which ends
+   * at k[hi] at the latest */
+  kk = k + 1;
+  mid = (uint8_t)(hi >> 1);
+  if (w >= k[mid]) kk += mid;
+  while (w >= *kk) ++kk;
+  pp = c->pulse_us + (kk - k);
+  p0 = pp[-1];
+  p1 = pp[0];
   /* p0 + (w - w0) * (p1 - p0) / (w1 - w0), rounded: 0 <= w - w0 < w1 - w0
    * <= 65535, |p1 - p0| <= 2000; the sign of the product is that of
    * p1 - p0 (a zero product rounds to 0 either way). The quotient is at
    * most |p1 - p0|: below 256 (the usual calibration) 8 division steps. */
-  a = (uint16_t)((uint16_t)w - (uint16_t)w0);
-  den = (uint16_t)((uint16_t)k[hi] - (uint16_t)w0);
+  a = (uint16_t)((uint16_t)w - (uint16_t)kk[-1]);
+  den = (uint16_t)((uint16_t)kk[0] - (uint16_t)kk[-1]);
   dp = (uint16_t)(p1 >= p0 ? p1 - p0 : p0 - p1);
   n = wf_mul16(a, dp) + (den >> 1);
   q = dp < 256u && den <= 0x8000u ? wf_udiv8(n, den) : (uint16_t)wf_udiv(n, den);
