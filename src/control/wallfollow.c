@@ -84,13 +84,15 @@ static uint32_t wf_udiv(uint32_t n, uint16_t d) {
   return q;
 }
 
-/* a * b as a 16x16 -> 32-bit product. Not inlined: where avr-gcc can see
- * that a 32-bit operand fits 16 bits it drops the zero extension and calls
- * its 32x32-bit __mulsi3 instead of the 16x16 one. */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+/* a * b as a 16x16 -> 32-bit product: avr-gcc's __umulhisi3, whose own
+ * calling convention leaves the caller's registers alone. Where avr-gcc
+ * can see that a 32-bit operand fits 16 bits it drops the zero extension
+ * and calls its 32x32-bit __mulsi3 instead; an empty asm statement (no
+ * instruction) hides the operands' origin from it. */
 static uint32_t wf_mul16(uint16_t a, uint16_t b) {
+#if defined(__AVR__) && defined(__GNUC__)
+  __asm__("" : "+r"(a), "+r"(b));
+#endif
   return (uint32_t)a * b;
 }
 
