@@ -914,23 +914,19 @@ static int wf_follow_done(wf_state_t *s, const wf_params_t *p, const wf_input_t 
 /* Eq. 8's four cases on the rear (r) and front (f) ranges: e_k and the
  * gain pair. 32-bit: d_mm is checked to 2000 by wf_params_check, but
  * wf_step gives what the old core gave for any d_mm. */
-static int32_t wf_pd_case(const wf_params_t *p, int16_t f, int16_t r, int32_t *kp,
-                          int32_t *kd) {
+static int32_t wf_pd_case(const wf_params_t *p, int16_t f, int16_t r, uint8_t *pair2) {
   int32_t d = (int32_t)p->d_mm;
-  if (r >= d && f >= d) { /* far: right turn */
-    *kp = p->kp1_q16;
-    *kd = p->kd1_q16;
-    return d - r;
+  *pair2 = 0; /* far: right turn; close: left turn (kp1, kd1, e = d - r) */
+  if (d <= 32767) { /* 16 bits: the same comparisons, |e| < 2^15 (r >= 0) */
+    int16_t d16 = (int16_t)d;
+    if ((r >= d16) == (f >= d16)) return (int16_t)(d16 - r);
+    *pair2 = 1; /* front close, rear far: left turn; rear close, front out:
+                   right turn (kp2, kd2, e = r - d) */
+    return (int16_t)(r - d16);
   }
-  if (r >= d || f >= d) { /* front close, rear far: left turn; rear close,
-                             front out: right turn */
-    *kp = p->kp2_q16;
-    *kd = p->kd2_q16;
-    return r - d;
-  }
-  *kp = p->kp1_q16; /* close: left turn */
-  *kd = p->kd1_q16;
-  return d - r;
+  if ((r >= d) == (f >= d)) return d - r;
+  *pair2 = 1;
+  return r - d;
 }
 
 /* Step 3, Eq. 8 (U3/U5 for the obstacle on the right, U4/U6 mirrored). */
@@ -942,7 +938,8 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
   int16_t f = front == WF_NONE16 ? WF_FAR_MM : (int16_t)front;
   int16_t r = rear == WF_NONE16 ? WF_FAR_MM : (int16_t)rear;
   int16_t lim = p->v2_limit_mrad_s;
-  int32_t e, de, kp, kd, v2;
+  uint8_t pair2; /* Eq. 8's second gain pair */
+  int32_t e, de, v2;
 
   if (wf_follow_done(s, p, in, g)) {
     wf_enter(s, WF_STEP_LEAVE);
@@ -963,12 +960,15 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
     s->turned_ddeg = 0;
     s->lost_ticks = 0;
   }
-  e = wf_pd_case(p, f, r, &kp, &kd);
+  e = wf_pd_case(p, f, r, &pair2);
   de = (s->flags & WF_F_E_PREV) && rear != WF_NONE16 ? e - s->e_prev_mm : 0;
   /* gains are rad/s per cm: v2 [mrad/s] = k * e_mm * 100 */
-  v2 = wf_pd_term(kp, e);
-  if (de) v2 += wf_pd_term(kd, de);
-  v2 = wf_clamp32(v2, -(int32_t)lim, (int32_t)lim);
+  v2 = wf_pd_term(pair2 ? p->kp2_q16 : p->kp1_q16, e);
+  if (de) v2 += wf_pd_term(pair2 ? p->kd2_q16 : p->kd1_q16, de);
+  if (v2 < -(int32_t)lim) /* wf_clamp32's order: a negative lim gives -lim */
+    v2 = -(int32_t)lim;
+  else if (v2 > lim)
+    v2 = lim;
   /* Angle guard: never turn further toward (away from) the wall once the
    * front is WF_ANGLE_GUARD_MM closer (farther) than the rear. With the
    * rear lost but the front seen the angle is unknown (specular loss when
