@@ -1,11 +1,11 @@
 # Firmware-in-the-loop benchmarks (issue 5), a plain reporting program:
 #   bench_hil_loop [--out FILE] [--port-base P]   (or: the target bench_hil_loop_report)
 # cycles per control tick (echorig-avr report + per SENSOR tick), wf_step alone
-# on the ATmega162 (bench firmware wfstep.elf), flash/RAM, round trip vs wire
+# on the ATmega162 (bench firmware wfstep.elf; area and point goal), flash/RAM, round trip vs wire
 # time, emulated MHz per host core, real-time factor. Figures: docs/hil-benchmarks.md.
 # Needs the processes, echorig-avr's library, the firmware ELF and avr-gcc.
 set(_need_targets echorig-sim echorig-controller echorig-hil echorig-avr echorig::avr
-    echorig::hil_protocol)
+    echorig::hil_protocol echorig::core echorig::control_config echorig::scenario)
 foreach(_t ${_need_targets})
   if(NOT TARGET ${_t})
     message(STATUS "bench_hil_loop: ${_t} not available; skipped")
@@ -45,11 +45,15 @@ add_custom_command(
   VERBATIM)
 add_custom_target(echorig_bench_wfstep_fw DEPENDS ${_wf_elf})
 
+# The point goal's wf_step cost: an in-process closed loop through the
+# control tests' AvrCore (tests/control/avr_core.cpp).
 add_executable(bench_hil_loop bench_hil_loop.cpp
-  ${ECHORIG_SOURCE_DIR}/tests/hil/loop/loop_support.cpp)
-target_include_directories(bench_hil_loop PRIVATE ${ECHORIG_SOURCE_DIR}/tests/hil/loop)
+  ${ECHORIG_SOURCE_DIR}/tests/hil/loop/loop_support.cpp
+  ${ECHORIG_SOURCE_DIR}/tests/control/avr_core.cpp)
+target_include_directories(bench_hil_loop PRIVATE ${ECHORIG_SOURCE_DIR}/tests/hil/loop
+  ${ECHORIG_SOURCE_DIR}/tests/control)
 target_link_libraries(bench_hil_loop PRIVATE echorig::avr echorig::hil_protocol
-  echorig::lcmtypes echorig::warnings)
+  echorig::lcmtypes echorig::core echorig::control_config echorig::scenario echorig::warnings)
 target_compile_definitions(bench_hil_loop PRIVATE
   ECHORIG_SIM_EXE="$<TARGET_FILE:echorig-sim>"
   ECHORIG_CONTROLLER_EXE="$<TARGET_FILE:echorig-controller>"

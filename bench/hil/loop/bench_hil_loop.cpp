@@ -6,7 +6,10 @@
 //      paper run: echorig-avr's own per-tick report, and per SENSOR tick
 //      from an in-process replay of the very frames the MCU received; the
 //      cost of wf_step alone on the ATmega162 (bench firmware wfstep.elf,
-//      PA0 high while wf_step runs, cycle-stamped edges); flash / RAM use.
+//      PA0 high while wf_step runs, cycle-stamped edges), for the area goal
+//      (the recorded run's frames) and the point goal (the same scenario
+//      with goal = point, in-process closed loop: World + host core, each
+//      tick's input also stepped on the MCU); flash / RAM use.
 //  (b) round trip SONAR published -> WHEEL_CMD received (LCM side) through
 //      echorig-hil + echorig-avr at --speed 1 (real time: the UART bytes
 //      take their 115200-baud wire time) and in lockstep pacing, versus the
@@ -41,7 +44,9 @@
 #include <echorig/sonar_t.hpp>
 #include <echorig/wheel_cmd_t.hpp>
 
+#include "avr_core.hpp"
 #include "board.hpp"
+#include "echorig/scenario_io.hpp"
 #include "loop_support.hpp"
 
 extern "C" {
@@ -422,6 +427,29 @@ SpeedRun run_replay_rtt(const Recording& rec, const std::string& speed, size_t t
 
 }  // namespace
 
+/// wf_step alone with the point goal: the paper scenario with goal = point
+/// (the target radius the goal tolerance, run until the core stops, as the
+/// control tests' "paper-point"), World + host core in process, each tick's
+/// input also stepped on wfstep.elf. error empty on success.
+echorig::testing::AvrLoopResult point_goal_cycles(std::string* error) {
+  echorig::testing::AvrLoopResult r;
+  echorig::Scenario sc;
+  try {
+    sc = echorig::load_scenario_file(kScenario);
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return r;
+  }
+  sc.controller.goal = echorig::Goal::Point;
+  sc.target.radius = sc.controller.goal_tolerance;
+  sc.sim.stop_at_target = false;
+  auto mcu = echorig::testing::AvrCore::load(kWfElf, error);
+  if (!mcu) return r;
+  r = echorig::testing::run_with_avr(sc, *mcu);
+  if (!r.error.empty()) *error = r.error;
+  return r;
+}
+
 int main(int argc, char** argv) {
   std::string out_path;
   int port = 17960;
@@ -587,6 +615,14 @@ int main(int argc, char** argv) {
     }
   }
 
+  // ---- 3b. wf_step alone, point goal
+  std::string point_err;
+  const echorig::testing::AvrLoopResult pt = point_goal_cycles(&point_err);
+  if (!point_err.empty()) {
+    std::fprintf(stderr, "bench_hil_loop: point goal: %s\n", point_err.c_str());
+    return 1;
+  }
+
   // ---- 4. round trips (replay of the recorded stream)
   const std::string d2 = dir + "/speed1", d3 = dir + "/lockstep-replay";
   mkdir(d2.c_str(), 0755);
@@ -604,7 +640,8 @@ int main(int argc, char** argv) {
   }
 
   // ---------------------------------------------------------------- report
-  const Stats fw = stats(fw_tick_cycles), wf = stats(wf_cycles);
+  const Stats fw = stats(fw_tick_cycles), wf = stats(wf_cycles),
+              wfp = stats(std::vector<double>(pt.cycles.begin(), pt.cycles.end()));
   const double us_per_cycle = 1e6 / f_cpu;
   const double wire_sensor_us = HIL_WIRE_LEN(26) * kBitsPerByte / kBaud * 1e6;
   const double wire_cmd_us = HIL_WIRE_LEN(17) * kBitsPerByte / kBaud * 1e6;
@@ -613,8 +650,10 @@ int main(int argc, char** argv) {
   const double target_us = 1.5 * wire_us + compute_us;
   const Stats r1 = stats(rt1.rtt_us), rl = stats(rtl.rtt_us), rls = stats(ls.rtt_us);
 
-  // one machine-readable line (wf_step alone, the paper run)
+  // machine-readable lines (wf_step alone, the paper run, each goal mode)
   std::printf("wf_step cycles: min %.0f median %.0f max %.0f\n", wf.min, wf.median, wf.max);
+  std::printf("wf_step cycles (point goal): min %.0f median %.0f max %.0f\n", wfp.min, wfp.median,
+              wfp.max);
   say("## bench_hil_loop results");
   say("");
   say(fmt("F_CPU %.4f MHz (from echorig-avr's report); paper scenario, %zu recorded ticks.",
@@ -633,13 +672,20 @@ int main(int argc, char** argv) {
   say(fmt("| wf_step alone (wfstep.elf, PA0 pulse, minus %.0f cycles pulse overhead) | %zu | %.0f "
           "| %.0f | %.0f | %.1f us |",
           wf_overhead, wf.n, wf.min, wf.median, wf.max, wf.median * us_per_cycle));
+  say(fmt("| wf_step alone, point goal (same scenario, goal = point, in-process closed loop) | %zu "
+          "| %.0f | %.0f | %.0f | %.1f us |",
+          wfp.n, wfp.min, wfp.median, wfp.max, wfp.median * us_per_cycle));
   say("");
   say(fmt("Target <= 2000 cycles per step (125 us at 16 MHz; 135.6 us at 14.7456 MHz): wf_step "
-          "alone max %.0f cycles -> %s; whole firmware tick max %.0f cycles -> %s.",
-          wf.max, wf.max <= 2000 ? "MET" : "NOT MET", fw.max, fw.max <= 2000 ? "MET" : "NOT MET"));
+          "alone max %.0f cycles -> %s, point goal max %.0f -> %s; whole firmware tick max %.0f "
+          "cycles -> %s.",
+          wf.max, wf.max <= 2000 ? "MET" : "NOT MET", wfp.max, wfp.max <= 2000 ? "MET" : "NOT MET",
+          fw.max, fw.max <= 2000 ? "MET" : "NOT MET"));
   say(fmt("Check: in-process firmware COMMANDs equal to the lockstep run's %zu/%zu; wf_step on "
-          "the AVR (wfstep.elf) equal to the firmware's COMMANDs %zu/%zu.",
-          fw_same, fw_cmp, wf_same, wf_cmp));
+          "the AVR (wfstep.elf) equal to the firmware's COMMANDs %zu/%zu; point goal: host core "
+          "== AVR in %lld/%lld ticks.",
+          fw_same, fw_cmp, wf_same, wf_cmp, static_cast<long long>(pt.ticks - pt.mismatches),
+          static_cast<long long>(pt.ticks)));
   say(fmt("Size: %s", size_line.empty() ? "(size report not found)" : size_line.c_str()));
   say("");
   say("### (b) round trip SONAR published -> WHEEL_CMD received (LCM side)");
