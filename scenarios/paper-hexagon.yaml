@@ -69,6 +69,17 @@ sensors:
     noise_frac: 0.01             # Gaussian sigma as a fraction of range (default 0.01: 3 sigma = 3 %)
     # groups: sensor indices 0..5 fired together, in turn (default [[0, 1, 2, 3, 4, 5]])
     ping_interval_s: 0.05        # s between group firings (default 0.05, SRF05 minimum)
+    model: rays                  # rays | echo (default rays; docs/sonar.md)
+    # The echo model's constants (model: echo; the rays model ignores them):
+    beam_deg: 55.0               # deg, full beam width at -6 dB (default 55, Devantech)
+    specular_max_deg: 27.5       # deg, planes/circles silent beyond this incidence (default 27.5)
+    plane_range_m: 4.0           # m, a normal plane heard on axis up to here (default 4, SRF05)
+    corner_gain: 1.0             # concave 90-degree corner vs plane (default 1, estimate)
+    corner_tolerance_deg: 30.0   # deg, corners of 90 +- this retro-reflect (default 30, estimate)
+    edge_range_m: 1.0            # m, a convex edge/vertex heard on axis up to here (default 1, estimate)
+    edge_visibility_deg: 60.0    # deg, edge heard within +- this of its bisector (default 60, estimate)
+    echo_delay_us: 700.0         # us, trigger -> echo line high (default 700, SRF05)
+    crosstalk: true              # sensors of one group hear each other's pings (default true)
   compass:                       # TDCM3-like
     resolution_deg: 0.1          # deg (default 0.1)
     noise_deg: 0.3               # deg, Gaussian sigma (default 0.3)
@@ -109,6 +120,16 @@ controller:                      # the paper's wall-following algorithm (section
   v2_limit: 0.25                 # rad/s, |v2| saturation in Step 3 (default 0.25)
   leave_window_deg: 2.0          # deg, Step 4 window around the leave heading (default 2)
   sensor_timeout_s: 0.5          # s, stale sensors -> stop (default 0.5)
+  # Beyond the paper (docs/paper-reproduction.md); the value in brackets gives
+  # the paper's behaviour back:
+  gate_margin: 0.20              # m, Steps 2-3 ignore side echoes beyond safe_D + this (< 0: off)
+  align_fallback_deg: 150.0      # deg, Step 2 turned this far: Step 3 anyway (0: off)
+  blind_v2: 0.0                  # rad/s, |v2| with both side sonars blind (0: v2_limit)
+  front_guard: 0.12              # m, U1/U2 closer: turn on the spot away (0: off)
+  max_hits: 8                    # obstacle encounters before a safe stop (0: no bound)
+  goal: area                     # area (the paper) | point (reach target.x/y, dead reckoning)
+  goal_tolerance: 0.05           # m, point goal: stop this close (default 0.05)
+  turn_v2: 0.4                   # rad/s, |v2| of a turn on the spot (default 0.4)
 
 sim:
   physics_dt: 0.005              # s, fixed physics step, <= control_period (default 0.005)

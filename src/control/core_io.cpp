@@ -47,58 +47,6 @@ double interp(const std::vector<Knot>& k, double w) {
   return static_cast<double>(k.back().p);
 }
 
-// The parameters beyond the paper (wallfollow.h), from ControllerConfig;
-// the point goal's target relative to the start (both in world x east,
-// y north) and the encoder's half tick of wheel travel.
-void set_beyond_paper(const Scenario& sc, wf_params_t& p) {
-  const ControllerConfig& c = sc.controller;
-  if (!std::isfinite(c.gate_margin))
-    fail("controller.gate_margin", "must be a finite number (< 0: off)", c.gate_margin);
-  p.gate_mm = c.gate_margin < 0.0
-                  ? 0
-                  : static_cast<uint16_t>(scaled(c.safe_D + c.gate_margin, 1000.0, 1, 4000,
-                                                 "controller.gate_margin",
-                                                 "such that safe_D + gate_margin is in (0, 4] m"));
-  p.align_fallback_ddeg = static_cast<uint16_t>(scaled(
-      c.align_fallback_deg, 10.0, 0, 1800, "controller.align_fallback_deg", "in [0, 180] deg"));
-  p.blind_v2_mrad_s = static_cast<uint16_t>(
-      scaled(c.blind_v2, 1000.0, 0, 10000, "controller.blind_v2", "in [0, 10] rad/s"));
-  p.front_guard_mm = static_cast<uint16_t>(
-      scaled(c.front_guard, 1000.0, 0, 4000, "controller.front_guard", "in [0, 4] m"));
-  if (c.max_hits < 0 || c.max_hits > 255)
-    fail("controller.max_hits", "must be in [0, 255]", c.max_hits);
-  p.max_hits = static_cast<uint8_t>(c.max_hits);
-  p.goal = c.goal == Goal::Point ? WF_GOAL_POINT : WF_GOAL_AREA;
-  // Only the point goal uses the target point (the area goal only its
-  // heading): checked for it, clamped otherwise.
-  if (c.goal == Goal::Point) {
-    p.target_x_mm = static_cast<int16_t>(
-        scaled(sc.target.center.x - sc.start.x, 1000.0, -WF_POINT_MAX_MM, WF_POINT_MAX_MM,
-               "target.center", "within 16 m of the start (x) for goal: point"));
-    p.target_y_mm = static_cast<int16_t>(
-        scaled(sc.target.center.y - sc.start.y, 1000.0, -WF_POINT_MAX_MM, WF_POINT_MAX_MM,
-               "target.center", "within 16 m of the start (y) for goal: point"));
-  } else {
-    const auto clamp_mm = [](double m) {
-      return static_cast<int16_t>(std::clamp(std::round(m * 1000.0), -32767.0, 32767.0));
-    };
-    p.target_x_mm = clamp_mm(std::isfinite(sc.target.center.x - sc.start.x)
-                                 ? sc.target.center.x - sc.start.x : 0.0);
-    p.target_y_mm = clamp_mm(std::isfinite(sc.target.center.y - sc.start.y)
-                                 ? sc.target.center.y - sc.start.y : 0.0);
-  }
-  p.tolerance_mm = static_cast<uint16_t>(scaled(c.goal_tolerance, 1000.0, 1, 2000,
-                                                "controller.goal_tolerance", "in (0, 2] m"));
-  const int n = sc.robot.encoder_ticks_per_rev;
-  if (n < 1 || n > 100000)
-    fail("robot.encoder_ticks_per_rev", "must be in [1, 100000]", n);
-  p.half_tick_q10 = static_cast<uint16_t>(scaled(
-      3.14159265358979323846 * sc.robot.wheel_radius / n, 1000.0 * 1024.0, 1, 65535, "robot.encoder_ticks_per_rev",
-      "such that half a tick of wheel travel (pi r / ticks) is in (0, 64] mm"));
-  p.turn_v2_mrad_s = static_cast<int16_t>(
-      scaled(c.turn_v2, 1000.0, 1, 10000, "controller.turn_v2", "in (0, 10] rad/s"));
-}
-
 }  // namespace
 
 const char* wf_error_name(int code) {
@@ -191,6 +139,36 @@ namespace {
 template <class T>
 T fixed(double v, double scale) {
   return static_cast<T>(std::lround(v * scale));
+}
+
+// v in fixed point clamped to [lo, hi]: for values the core ignores (the
+// area goal's target point and encoder travel), which the schema therefore
+// does not bound.
+template <class T>
+T clamped(double v, double scale, double lo, double hi) {
+  return static_cast<T>(std::lround(std::isfinite(v) ? std::clamp(v * scale, lo, hi) : 0.0));
+}
+
+// The parameters beyond the paper (wallfollow.h), from ControllerConfig;
+// the point goal's target relative to the start (both in world x east,
+// y north) and the encoder's half tick of wheel travel. The schema's bounds
+// and rules (controller rows, the point-goal rule) are these fields' ranges.
+void set_beyond_paper(const Scenario& sc, wf_params_t& p) {
+  const ControllerConfig& c = sc.controller;
+  p.gate_mm = c.gate_margin < 0.0 ? 0 : fixed<uint16_t>(c.safe_D + c.gate_margin, 1000.0);
+  p.align_fallback_ddeg = fixed<uint16_t>(c.align_fallback_deg, 10.0);
+  p.blind_v2_mrad_s = fixed<uint16_t>(c.blind_v2, 1000.0);
+  p.front_guard_mm = fixed<uint16_t>(c.front_guard, 1000.0);
+  p.max_hits = static_cast<uint8_t>(c.max_hits);
+  p.goal = c.goal == Goal::Point ? WF_GOAL_POINT : WF_GOAL_AREA;
+  const double kPointMax = WF_POINT_MAX_MM;
+  p.target_x_mm = clamped<int16_t>(sc.target.center.x - sc.start.x, 1000.0, -kPointMax, kPointMax);
+  p.target_y_mm = clamped<int16_t>(sc.target.center.y - sc.start.y, 1000.0, -kPointMax, kPointMax);
+  p.tolerance_mm = fixed<uint16_t>(c.goal_tolerance, 1000.0);
+  const double half_tick_m = 3.14159265358979323846 * sc.robot.wheel_radius /
+                             sc.robot.encoder_ticks_per_rev;
+  p.half_tick_q10 = clamped<uint16_t>(half_tick_m, 1000.0 * 1024.0, 1.0, 65535.0);
+  p.turn_v2_mrad_s = fixed<int16_t>(c.turn_v2, 1000.0);
 }
 
 }  // namespace

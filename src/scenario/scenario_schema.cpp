@@ -44,6 +44,7 @@ CodecPtr<double> number(const char* unit, Range r) { return std::make_shared<Num
 CodecPtr<int> integer(int lo, int hi) { return std::make_shared<Integer>(lo, hi); }
 CodecPtr<double> coordinate() { return number("m", closed(-kMaxCoord, kMaxCoord)); }
 CodecPtr<double> angle() { return number("deg", closed(-kMaxAngleDeg, kMaxAngleDeg)); }
+CodecPtr<double> speed_row(double lo) { return number("rad/s", closed(lo, kMaxSpeed)); }
 template <class S>
 std::shared_ptr<Table<S>> table(Style st, std::string noun = "") {
   return std::make_shared<Table<S>>(st, std::move(noun));
@@ -274,6 +275,37 @@ void check_echo_window(const Checker& c, const std::string& k, const SonarConfig
                                    num(so.max_echo_us));
 }
 
+// The echo model's constants (docs/sonar.md); the rays model ignores them.
+void add_echo_rows(Table<SonarConfig>& t) {
+  t.add("model", &SonarConfig::model,
+        CodecPtr<SonarModel>(std::make_shared<Choice<SonarModel>>(
+            std::vector<std::string>{"rays", "echo"},
+            std::vector<SonarModel>{SonarModel::Rays, SonarModel::Echo})),
+        "rays: nearest of `rays` rays across cone_deg, specular loss beyond max_incidence_deg; "
+        "echo: planes, corners, edges and circles by amplitude, first echo heard (docs/sonar.md)");
+  t.add("beam_deg", &SonarConfig::beam_deg, number("deg", open_closed(0.0, 180.0)),
+        "echo: full beam width at -6 dB (Devantech SRF04/05 transducers: 55)");
+  t.add("specular_max_deg", &SonarConfig::specular_max_deg, number("deg", open_closed(0.0, 90.0)),
+        "echo: planes and circles give no echo beyond this incidence (estimate: half the beam)");
+  t.add("plane_range_m", &SonarConfig::plane_range_m, number("m", closed(0.001, kMaxCoord)),
+        "echo: on-axis range at which a normal plane's echo falls to the threshold (SRF05: 4 m)");
+  t.add("corner_gain", &SonarConfig::corner_gain, number("", closed(0.0, 100.0)),
+        "echo: a 90-degree concave corner's echo against a plane's (estimate 1: ideal "
+        "retro-reflector); 0: corners are silent");
+  t.add("corner_tolerance_deg", &SonarConfig::corner_tolerance_deg, number("deg", closed(0.0, 90.0)),
+        "echo: corners of 90 +- this degrees retro-reflect (estimate)");
+  t.add("edge_range_m", &SonarConfig::edge_range_m, number("m", closed(0.0, kMaxCoord)),
+        "echo: on-axis range at which a convex edge's or vertex's diffraction echo falls to the "
+        "threshold (estimate); 0: edges are silent");
+  t.add("edge_visibility_deg", &SonarConfig::edge_visibility_deg, number("deg", closed(0.0, 180.0)),
+        "echo: an edge is heard within +- this of its outward bisector (estimate)");
+  t.add("echo_delay_us", &SonarConfig::echo_delay_us, number("us", closed(0.0, 30000.0)),
+        "echo: trigger -> echo line high (SRF05: 700 us); the same for every sensor of a group, "
+        "so it shifts no reading");
+  t.add("crosstalk", &SonarConfig::crosstalk, CodecPtr<bool>(std::make_shared<Boolean>()),
+        "echo: sensors of one firing group hear each other's pings");
+}
+
 CodecPtr<SonarConfig> sonar_table() {
   auto t = table<SonarConfig>(Style::Block);
   List<SonarMount>::Spec m;
@@ -303,6 +335,7 @@ CodecPtr<SonarConfig> sonar_table() {
          "sensor indices (0 = U1) fired together; the groups fire in turn");
   t->add("ping_interval_s", &SonarConfig::ping_interval_s, number("s", closed(0.001, 1.0e6)),
          "time between group firings (SRF05: at least 0.05 s per sensor)");
+  add_echo_rows(*t);
   t->rule("cone_deg > 0 when rays > 1; max_echo_us > min_echo_us", check_echo_window);
   t->rule("groups: every sensor index 0..5 in exactly one group", check_groups);
   return t;
@@ -407,6 +440,43 @@ CodecPtr<Scenario> servos_table() {
 }
 
 // ---------------------------------------------------------------- controller
+// Beyond the paper (docs/paper-reproduction.md): each has a value that gives
+// the paper's behaviour back, named in its help. Bounds: the core's uint16
+// mm / ddeg / mrad/s fields (wallfollow.h).
+void add_beyond_paper_rows(Table<ControllerConfig>& t) {
+  using C = ControllerConfig;
+  t.add("gate_margin", &C::gate_margin, number("m", closed(-1.0, 4.0)),
+        "Steps 2-3 take a side reading beyond safe_D + gate_margin as no echo (a room wall, "
+        "the next obstacle); < 0: off (the paper)");
+  t.add("align_fallback_deg", &C::align_fallback_deg, number("deg", closed(0.0, 180.0)),
+        "Step 2 turned this far without Eq. 7's end: Step 3 anyway; 0: off (the paper: stop "
+        "after 180 deg)");
+  t.add("blind_v2", &C::blind_v2, number("rad/s", closed(0.0, kMaxSpeed)),
+        "|v2| of Eq. 8 when neither side sonar echoes (a convex corner); 0: v2_limit (the "
+        "paper)");
+  t.add("front_guard", &C::front_guard, number("m", closed(0.0, 4.0)),
+        "Steps 2-4: U1 or U2 closer than this turns on the spot away from the obstacle; 0: off "
+        "(the paper)");
+  t.add("max_hits", &C::max_hits, integer(0, 255),
+        "obstacle encounters (Eq. 6) before a safe stop; 0: no bound (the paper)");
+  t.add("goal", &C::goal,
+        CodecPtr<Goal>(std::make_shared<Choice<Goal>>(std::vector<std::string>{"area", "point"},
+                                                      std::vector<Goal>{Goal::Area, Goal::Point})),
+        "area: the paper (leave on the heading, drive on); point: dead reckoning to "
+        "target.x/y, leave on the hit-target line, stop within goal_tolerance");
+  t.add("goal_tolerance", &C::goal_tolerance, number("m", closed(0.001, 2.0)),
+        "point goal: stop when the pose estimate is this close to the target point (core: "
+        "uint16 mm)");
+  t.add("turn_v2", &C::turn_v2, speed_row(0.001),
+        "|v2| of a turn on the spot (front guard; point goal: toward the point)");
+  t.rule("gate_margin < 0 or safe_D + gate_margin <= 4 m (the core's gate in uint16 mm)",
+         [](const Checker& c, const std::string& k, const ControllerConfig& cc) {
+           if (cc.gate_margin >= 0.0 && !(cc.safe_D + cc.gate_margin <= 4.0))
+             c.fail(k + ".gate_margin", "safe_D + gate_margin must be <= 4 m (or gate_margin "
+                                        "< 0: off), got " + num(cc.safe_D + cc.gate_margin));
+         });
+}
+
 CodecPtr<ControllerConfig> controller_table() {
   auto t = table<ControllerConfig>(Style::Block);
   using C = ControllerConfig;
@@ -439,6 +509,7 @@ CodecPtr<ControllerConfig> controller_table() {
          "Step 4 window around the leave heading (core: ddeg <= 450)");
   t->add("sensor_timeout_s", &C::sensor_timeout_s,
          number("s", open_closed(0.0, kMaxTimeoutS)), "stale sensors -> stop");
+  add_beyond_paper_rows(*t);
   return t;
 }
 
@@ -492,6 +563,27 @@ CodecPtr<SimConfig> sim_table() {
 // ---------------------------------------------------------------- top level
 void check_clearance(const Checker& c, const std::string&, const Scenario& s);
 
+// The point goal's dead reckoning (wallfollow.h): the target relative to the
+// start in int16 mm within +-16 m, half an encoder tick of wheel travel in
+// uint16 mm * 1024. The area goal uses neither.
+constexpr double kPointMaxMm = 16000.0;
+void check_point_goal(const Checker& c, const std::string&, const Scenario& s) {
+  if (s.controller.goal != Goal::Point) return;
+  const double dx = std::round((s.target.center.x - s.start.x) * 1000.0);
+  const double dy = std::round((s.target.center.y - s.start.y) * 1000.0);
+  if (!(std::fabs(dx) <= kPointMaxMm) || !(std::fabs(dy) <= kPointMaxMm))
+    c.fail("target", "with controller.goal point the target centre must lie within 16 m of the "
+                     "start in x and in y, got (" + num(dx / 1000.0) + ", " + num(dy / 1000.0) +
+                     ") m");
+  const double half_tick_m = kPi * s.robot.wheel_radius / s.robot.encoder_ticks_per_rev;
+  const double half_tick_q10 = std::round(half_tick_m * (1000.0 * 1024.0));
+  if (!(half_tick_q10 >= 1.0 && half_tick_q10 <= 65535.0))
+    c.fail("robot.encoder_ticks_per_rev",
+           "with controller.goal point half a tick of wheel travel (pi wheel_radius / ticks) "
+           "must be in [0.0005, 64) mm, got " +
+               num(half_tick_m * 1000.0) + " mm");
+}
+
 CodecPtr<Pose2> start_table() {
   auto t = table<Pose2>(Style::Block);
   t->add("x", &Pose2::x, coordinate(), "axle centre Q_r, east");
@@ -532,6 +624,10 @@ std::shared_ptr<Table<Scenario>> build_scenario_table() {
   t->rule_first("obstacles: at most " + std::to_string(L::kMaxTotalVertices) +
                     " vertices together (a circle counts 1)",
                 check_vertex_total);
+  t->rule("controller.goal point: the target centre within 16 m of the start in x and in y; "
+          "half an encoder tick of wheel travel (pi wheel_radius / encoder_ticks_per_rev) in "
+          "[0.0005, 64) mm",
+          check_point_goal);
   t->rule("the robot footprint at the start keeps 1 mm from every obstacle and the arena; the "
           "target centre is outside every closed obstacle, off every wall and inside the arena",
           check_clearance);

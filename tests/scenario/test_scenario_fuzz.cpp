@@ -78,28 +78,50 @@ TEST(ScenarioFuzz, EveryKeyAtAndBeyondItsBoundsIsRunOrRefused) {
   for (const auto& s : seeds)
     if (s.first == "paper-hexagon.yaml") paper = s.second;
   ASSERT_FALSE(paper.empty());
-  // Every "key: number" line of the reference file, each set to every value.
-  const auto lines = split_lines(paper);
+  // Every "key: number" line of the reference file, each set to every value;
+  // once as it is and once with the echo sonar model and the point goal, so
+  // that the keys only they read are exercised too.
+  std::string echo_point = paper;
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"model: rays ", "model: echo "},
+                                 {"goal: area ", "goal: point "}}) {
+    const size_t at = echo_point.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    echo_point.replace(at, from.size(), to);
+  }
+  // The second pass covers the sections those two read (the point goal's
+  // dead reckoning also reads the start, the target and the wheels).
+  const auto read_by_echo_point = [](const std::string& top, const std::string& sub) {
+    return top == "start" || top == "target" || top == "robot" || top == "controller" ||
+           (top == "sensors" && sub == "sonar");
+  };
   int tried = 0, loaded = 0, failures = 0;
-  for (size_t i = 0; i < lines.size() && failures < 5; ++i) {
-    const std::string& l = lines[i];
-    const size_t colon = l.find(": ");
-    if (l.find('#') < colon || colon == std::string::npos) continue;
-    const size_t v = colon + 2;
-    if (v >= l.size() || !(std::isdigit(static_cast<unsigned char>(l[v])) || l[v] == '-'))
-      continue;
-    const size_t end = l.find_first_of(" #", v);
-    for (const std::string& value : nasty()) {
-      auto changed = lines;
-      changed[i] = l.substr(0, v) + value + (end == std::string::npos ? "" : l.substr(end));
-      const Outcome o = check_one(join_lines(changed), "line-" + std::to_string(i + 1) + ".yaml");
-      ++tried;
-      loaded += o == Outcome::Accepted;
-      failures += o == Outcome::Failed;
+  for (const bool second : {false, true}) {
+    const auto lines = split_lines(second ? echo_point : paper);
+    std::string top, sub;
+    for (size_t i = 0; i < lines.size() && failures < 5; ++i) {
+      const std::string& l = lines[i];
+      if (!l.empty() && std::isalpha(static_cast<unsigned char>(l[0]))) top = l.substr(0, l.find(':'));
+      if (l.size() > 2 && l[0] == ' ' && l[1] == ' ' && std::isalpha(static_cast<unsigned char>(l[2])))
+        sub = l.substr(2, l.find(':') - 2);
+      if (second && !read_by_echo_point(top, sub)) continue;
+      const size_t colon = l.find(": ");
+      if (l.find('#') < colon || colon == std::string::npos) continue;
+      const size_t v = colon + 2;
+      if (v >= l.size() || !(std::isdigit(static_cast<unsigned char>(l[v])) || l[v] == '-'))
+        continue;
+      const size_t end = l.find_first_of(" #", v);
+      for (const std::string& value : nasty()) {
+        auto changed = lines;
+        changed[i] = l.substr(0, v) + value + (end == std::string::npos ? "" : l.substr(end));
+        const Outcome o = check_one(join_lines(changed), "line-" + std::to_string(i + 1) + ".yaml");
+        ++tried;
+        loaded += o == Outcome::Accepted;
+        failures += o == Outcome::Failed;
+      }
     }
   }
   std::printf("%d single-value changes: %d loaded and ran\n", tried, loaded);
-  EXPECT_GT(tried, 50 * 20);
+  EXPECT_GT(tried, 2 * 70 * 20);
   EXPECT_GT(loaded, tried / 10);
 }
 

@@ -76,6 +76,38 @@ TEST(ScenarioGate, ValuesTheControlCoreCannotHoldAreRefusedByTheLoader) {
           1);
 }
 
+TEST(ScenarioGate, BeyondThePaperAndEchoKeysLoadWithinTheCoresRanges) {
+  const Scenario s = load_scenario_string(
+      "controller: {goal: point, gate_margin: -1, max_hits: 0, turn_v2: 0.5}\n"
+      "sensors: {sonar: {model: echo, beam_deg: 40, crosstalk: false, edge_range_m: 0}}\n",
+      kFile);
+  EXPECT_EQ(s.controller.goal, Goal::Point);
+  EXPECT_EQ(s.controller.gate_margin, -1.0);
+  EXPECT_EQ(s.controller.max_hits, 0);
+  EXPECT_EQ(s.sonar.model, SonarModel::Echo);
+  EXPECT_EQ(s.sonar.beam_deg, 40.0);
+  EXPECT_FALSE(s.sonar.crosstalk);
+  EXPECT_TRUE(scenarios_equal(s, load_scenario_string(scenario_to_yaml(s), kFile)));
+  refused("controller: {goal: points}\n", "controller.goal", 1);
+  refused("controller: {max_hits: 256}\n", "controller.max_hits", 1);
+  refused("controller: {align_fallback_deg: 180.1}\n", "controller.align_fallback_deg", 1);
+  refused("controller: {goal_tolerance: 0}\n", "controller.goal_tolerance", 1);
+  refused("controller: {turn_v2: 0}\n", "controller.turn_v2", 1);
+  refused("sensors: {sonar: {model: sonar}}\n", "sensors.sonar.model", 1);
+  refused("sensors: {sonar: {beam_deg: 0}}\n", "sensors.sonar.beam_deg", 1);
+  refused("sensors: {sonar: {specular_max_deg: 91}}\n", "sensors.sonar.specular_max_deg", 1);
+  // Cross-key: the core holds safe_D + gate_margin in uint16 mm <= 4000.
+  refused("controller: {safe_D: 3.9, gate_margin: 0.2}\n", "controller.gate_margin", 1);
+  EXPECT_NO_THROW(load_scenario_string("controller: {safe_D: 3.9, gate_margin: -0.5}\n", kFile));
+  // The point goal's dead reckoning: target within 16 m, a half tick in range.
+  const std::string far = "obstacles: []\ntarget: {x: 0, y: 16.5}\n";
+  EXPECT_NO_THROW(load_scenario_string(far, kFile));
+  refused(far + "controller: {goal: point}\n", "target");
+  const std::string coarse = "robot: {encoder_ticks_per_rev: 1}\n";
+  EXPECT_NO_THROW(load_scenario_string(coarse, kFile));
+  refused(coarse + "controller: {goal: point}\n", "robot.encoder_ticks_per_rev");
+}
+
 // ---------------------------------------------------------------- names
 TEST(ScenarioName, NamesThatEscapeTheOutputFolderAreRefused) {
   for (const char* bad : {"../../escaped", "/tmp/abs", "..", ".hidden", "a/b", "a..b", "a b"}) {
