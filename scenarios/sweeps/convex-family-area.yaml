@@ -1,16 +1,19 @@
-# The cases of convex-family.yaml with the paper's area goal (the default of
-# controller.goal until the scenario loader takes that key). 1,000 generated layouts: 1-3 convex obstacles (random convex polygons and
+# The cases of convex-family.yaml with the paper's area goal
+# (controller.goal: area, the default; target area radius 0.4 m).
+# 1,000 generated layouts: 1-3 convex obstacles (random convex polygons and
 # circles, 0.2-0.7 m radius, random rotation) between a random start and
 # target, half of them inside a room (walls 0.4-1.0 m beyond everything),
 # each with its own noise seed. The target heading is the start's bearing to
 # the target. Cases 0-499: open floor; 500-999: in a room.
 #   echorig sweep scenarios/sweeps/convex-family-area.yaml --jobs 2
+#   convex-family-area-echo.yaml: the same cases with sensors.sonar.model: echo
 name: convex-family-area
 base: builtin
 seed: 2026
 seeds: {first: 1, count: 500}
 set:
   sim.duration: 300
+  controller.goal: area
 families:
   - name: open
     generate:

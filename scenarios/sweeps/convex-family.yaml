@@ -3,13 +3,20 @@
 # target, half of them inside a room (walls 0.4-1.0 m beyond everything),
 # each with its own noise seed. The target heading is the start's bearing to
 # the target. Cases 0-499: open floor; 500-999: in a room.
+# The point goal (controller.goal: point): the robot must stop with its
+# centre within 5 cm of the target point, so the target area is that 5 cm
+# circle (the layouts are drawn with the base's 0.4 m area, so they are the
+# same as in convex-family-area.yaml).
 #   echorig sweep scenarios/sweeps/convex-family.yaml --jobs 2
+#   convex-family-echo.yaml: the same cases with sensors.sonar.model: echo
 name: convex-family
 base: builtin
 seed: 2026
 seeds: {first: 1, count: 500}
 set:
   sim.duration: 300
+  controller.goal: point
+  target.radius: 0.05
 families:
   - name: open
     generate:

@@ -4,6 +4,7 @@
 # mean Step-3 wall distance within 2 cm of d, minimum >= 4 cm, leave point
 # on the far side (y > 0).
 #   echorig sweep scenarios/sweeps/v2-limit-grid.yaml
+#   v2-limit-grid-echo.yaml: the same with sensors.sonar.model: echo
 name: v2-limit-grid
 seeds: [1]
 families:
@@ -15,7 +16,7 @@ families:
   - {name: offset, base: ../offset-start.yaml}
   - {name: rectangle, base: ../rectangle-long.yaml}
 grid:
-  controller.v2_limit: [0.15, 0.20, 0.22, 0.25, 0.28, 0.30, 0.50, 1.0]
+  controller.v2_limit: [0.15, 0.18, 0.20, 0.22, 0.25, 0.28, 0.30, 0.32, 0.35, 0.50, 1.0]
 criteria:
   wall_mean_within: 0.02
   wall_min_at_least: 0.04

@@ -22,6 +22,7 @@ struct LoopResult {
   int64_t ticks = 0;
   double step1_end_clearance = -1.0;  // robot <-> obstacle when Step 1 ended (m)
   double step1_end_front_range = -1.0;  // min(U1, U2) reading then (m)
+  double first_front_range = -1.0;  // min(U1, U2) at the first Step-1 echo of either (m)
 };
 
 LoopResult run_loop(const Scenario& sc, double max_s) {
@@ -36,6 +37,12 @@ LoopResult run_loop(const Scenario& sc, double max_s) {
     const wf_input_t in = to_core_input(f);
     wf_output_t out;
     wf_step(&s, &p, &in, &out);
+    const bool front_echo = f.sonar[0].echo || f.sonar[1].echo;
+    if (last_step == WF_STEP_TO_TARGET && front_echo && r.first_front_range < 0) {
+      const double u1 = f.sonar[0].echo ? f.sonar[0].range_m : 1e9;
+      const double u2 = f.sonar[1].echo ? f.sonar[1].range_m : 1e9;
+      r.first_front_range = std::min(u1, u2);
+    }
     if (last_step == WF_STEP_TO_TARGET && out.step != WF_STEP_TO_TARGET && r.step1_end_clearance < 0) {
       r.step1_end_clearance = w.obstacle_distance();
       const double u1 = f.sonar[0].echo ? f.sonar[0].range_m : 1e9;
@@ -101,17 +108,27 @@ TEST(SonarEchoWorld, RaysMissAVertexAheadTheEchoModelStopsInTime) {
     EXPECT_TRUE(rays.collided) << sides << " sides: the ray model hears the vertex";
     EXPECT_LT(rays.step1_end_clearance, 0.0) << sides << " sides: rays left Step 1";
 
-    const LoopResult echo = run_loop(vertex_first(sides, SonarModel::Echo), 120.0);
+    // The start 0.7 m farther south than the paper's: the sensors then begin
+    // 1.43 m from the vertex, beyond where it can be heard.
+    Scenario far = vertex_first(sides, SonarModel::Echo);
+    far.start.y = -2.0;
+    const LoopResult echo = run_loop(far, 150.0);
     EXPECT_FALSE(echo.collided) << sides << " sides";
     ASSERT_GT(echo.step1_end_clearance, 0.0) << sides << " sides: Step 1 never ended";
+    // The vertex is first heard where its diffraction echo reaches the
+    // threshold: edge_range_m (1 m) on axis, times sqrt(D(a)) for U1/U2's
+    // 3 cm offset (a = 1.7 deg: D = 0.997), within the 1 % noise - far
+    // beyond safe_D, with 75 cm of Step 1 (23 s at 3.3 cm/s) left to stop.
+    EXPECT_GT(echo.first_front_range, 0.95) << sides << " sides";
+    EXPECT_LT(echo.first_front_range, 1.02) << sides << " sides";
     // Step 1 ends when U1 or U2 reads below safe_D = 0.25 m; the vertex was
     // then that far from the sensors, with room to turn.
     EXPECT_LT(echo.step1_end_front_range, 0.25) << sides << " sides";
     EXPECT_GT(echo.step1_end_front_range, 0.15) << sides << " sides";
-    std::printf("vertex-first, %d sides: Step 1 ended with U1/U2 at %.3f m, body %.3f m "
-                "from the vertex; collided %d, reached %d\n",
-                sides, echo.step1_end_front_range, echo.step1_end_clearance, echo.collided,
-                echo.reached);
+    std::printf("vertex-first, %d sides: first heard by U1/U2 at %.3f m; Step 1 ended with "
+                "U1/U2 at %.3f m, body %.3f m from the vertex; collided %d, reached %d\n",
+                sides, echo.first_front_range, echo.step1_end_front_range,
+                echo.step1_end_clearance, echo.collided, echo.reached);
   }
 }
 

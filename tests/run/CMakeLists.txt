@@ -33,6 +33,17 @@ if(TARGET echorig-sim AND TARGET echorig-controller AND LCM_LOGPLAYER_EXECUTABLE
     ECHORIG_LCM_LOGGER="${LCM_LOGGER_EXECUTABLE}"
     ECHORIG_SCENARIO_DIR="${ECHORIG_SOURCE_DIR}/scenarios")
   add_dependencies(test_run_integration echorig echorig-sim echorig-controller)
+  # The controller beyond the paper's scene: rooms, two obstacles, a target
+  # east, the point goal (scenarios/room-*.yaml, ...; ports 17870-17879).
+  echorig_add_gtest(test_run_scenes
+    SOURCES test_run_scenes.cpp
+    LIBS echorig::run_supervisor nlohmann_json::nlohmann_json Threads::Threads
+    LABELS integration
+    TIMEOUT 240)
+  target_compile_definitions(test_run_scenes PRIVATE
+    ECHORIG_BIN="$<TARGET_FILE:echorig>"
+    ECHORIG_SCENARIO_DIR="${ECHORIG_SOURCE_DIR}/scenarios")
+  add_dependencies(test_run_scenes echorig echorig-sim echorig-controller)
 else()
   message(STATUS "tests/run: echorig-sim / echorig-controller / lcm-logplayer missing: "
                  "integration tests of `echorig run` not registered")

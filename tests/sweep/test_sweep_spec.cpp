@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <string>
@@ -208,10 +209,14 @@ TEST(SweepResults, CsvRoundTripWithQuotes) {
 }
 
 TEST(SweepSpecsShipped, EveryShippedSpecLoadsAndConvexFamilyCasesAreValid) {
-  for (const char* name : {"paper-seeds", "convex-family", "v2-limit-grid"}) {
-    const std::string path = std::string(ECHORIG_SOURCE_DIR) + "/scenarios/sweeps/" + name + ".yaml";
-    EXPECT_NO_THROW(SweepSpec::load(path)) << path;
+  const std::string dir = std::string(ECHORIG_SOURCE_DIR) + "/scenarios/sweeps/";
+  int specs = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(SweepSpec::load(e.path().string())) << e.path();
+    ++specs;
   }
+  EXPECT_GE(specs, 9);
   const SweepSpec s = SweepSpec::load(std::string(ECHORIG_SOURCE_DIR) + "/scenarios/sweeps/convex-family.yaml");
   ASSERT_EQ(s.size(), 1000);
   int rooms = 0;
@@ -225,4 +230,33 @@ TEST(SweepSpecsShipped, EveryShippedSpecLoadsAndConvexFamilyCasesAreValid) {
     }
   }
   EXPECT_GT(rooms, 60);
+}
+
+// The point-goal family, the area-goal family and their echo-model variants
+// are the same layouts and seeds (the generator draws with the base's 0.4 m
+// target area; the point goal's 5 cm area is set on top), so their rates
+// compare case for case.
+TEST(SweepSpecsShipped, ConvexFamilyVariantsDrawTheSameLayouts) {
+  const std::string dir = std::string(ECHORIG_SOURCE_DIR) + "/scenarios/sweeps/";
+  const SweepSpec point = SweepSpec::load(dir + "convex-family.yaml");
+  for (const char* other : {"convex-family-area", "convex-family-echo", "convex-family-area-echo"}) {
+    const SweepSpec s = SweepSpec::load(dir + other + ".yaml");
+    ASSERT_EQ(s.size(), point.size()) << other;
+    for (int64_t i = 0; i < s.size(); i += 97) {
+      const Scenario a = point.make_case(i).scenario, b = s.make_case(i).scenario;
+      EXPECT_EQ(a.sim.seed, b.sim.seed) << other << " " << i;
+      EXPECT_EQ(a.start.x, b.start.x) << other << " " << i;
+      EXPECT_EQ(a.target.center.y, b.target.center.y) << other << " " << i;
+      ASSERT_EQ(a.obstacles.size(), b.obstacles.size()) << other << " " << i;
+      for (size_t k = 0; k < a.obstacles.size(); ++k)
+        EXPECT_EQ(a.obstacles[k].center.x, b.obstacles[k].center.x) << other << " " << i;
+    }
+  }
+  const Case c = point.make_case(3);
+  EXPECT_EQ(c.scenario.controller.goal, Goal::Point);
+  EXPECT_EQ(c.scenario.target.radius, 0.05);
+  EXPECT_EQ(SweepSpec::load(dir + "convex-family-area.yaml").make_case(3).scenario.controller.goal,
+            Goal::Area);
+  EXPECT_EQ(SweepSpec::load(dir + "convex-family-echo.yaml").make_case(3).scenario.sonar.model,
+            SonarModel::Echo);
 }

@@ -1,0 +1,45 @@
+# The cases of convex-family.yaml (the same layouts and seeds) heard with the echo
+# sonar model (sensors.sonar.model: echo, docs/sonar.md).
+# 1,000 generated layouts: 1-3 convex obstacles (random convex polygons and
+# circles, 0.2-0.7 m radius, random rotation) between a random start and
+# target, half of them inside a room (walls 0.4-1.0 m beyond everything),
+# each with its own noise seed. The target heading is the start's bearing to
+# the target. Cases 0-499: open floor; 500-999: in a room.
+# The point goal (controller.goal: point): the robot must stop with its
+# centre within 5 cm of the target point, so the target area is that 5 cm
+# circle (the layouts are drawn with the base's 0.4 m area, so they are the
+# same as in convex-family-area.yaml).
+#   echorig sweep scenarios/sweeps/convex-family-echo.yaml --jobs 2
+name: convex-family-echo
+base: builtin
+seed: 2026
+seeds: {first: 1, count: 500}
+set:
+  sim.duration: 300
+  sensors.sonar.model: echo
+  controller.goal: point
+  target.radius: 0.05
+families:
+  - name: open
+    generate:
+      obstacles: [1, 3]          # count, uniform
+      shapes: [polygon, circle]  # each obstacle one of these, 50/50
+      radius: [0.2, 0.7]         # m: circle radius / polygon circumradius
+      vertices: [3, 8]           # polygon vertex count
+      aspect: [0.6, 1.0]         # polygon squash before its random rotation
+      distance: [2.5, 4.0]       # m, start to target centre
+      lateral: 0.6               # m, sideways offset of the 2nd and 3rd obstacle
+      clearance: 0.3             # m, start / target area to any obstacle
+      gap: 0.4                   # m, between obstacles
+  - name: room
+    generate:
+      obstacles: [1, 3]
+      shapes: [polygon, circle]
+      radius: [0.2, 0.7]
+      vertices: [3, 8]
+      aspect: [0.6, 1.0]
+      distance: [2.5, 4.0]
+      lateral: 0.6
+      clearance: 0.3
+      gap: 0.4
+      room: {margin: [0.4, 1.0]} # m, walls beyond everything else
