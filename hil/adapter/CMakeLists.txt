@@ -5,7 +5,7 @@ add_library(echorig_hil_adapter_core STATIC src/adapter_core.cpp)
 add_library(echorig::hil_adapter_core ALIAS echorig_hil_adapter_core)
 target_include_directories(echorig_hil_adapter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(echorig_hil_adapter_core
-  PUBLIC echorig::hil_protocol echorig::control_config echorig::lcmtypes
+  PUBLIC echorig::hil_protocol echorig::control_config echorig::bridge
   PRIVATE echorig::warnings)
 
 add_library(echorig_hil_serial STATIC src/serial_port.cpp)
@@ -18,7 +18,7 @@ add_library(echorig_hil_adapter_options STATIC src/adapter_options.cpp)
 add_library(echorig::hil_adapter_options ALIAS echorig_hil_adapter_options)
 target_include_directories(echorig_hil_adapter_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(echorig_hil_adapter_options
-  PRIVATE echorig::hil_serial echorig::lcm_bridge CLI11::CLI11 echorig::warnings)
+  PRIVATE echorig::hil_serial echorig::bridge CLI11::CLI11 echorig::warnings)
 
 # The adapter's poll loop: serial device <-> AdapterCore <-> LCM.
 add_library(echorig_hil_adapter_loop STATIC src/adapter_loop.cpp)
@@ -26,7 +26,7 @@ add_library(echorig::hil_adapter_loop ALIAS echorig_hil_adapter_loop)
 target_include_directories(echorig_hil_adapter_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(echorig_hil_adapter_loop
   PUBLIC echorig::hil_adapter_options
-  PRIVATE echorig::hil_adapter_core echorig::hil_serial echorig::lcm_bridge
+  PRIVATE echorig::hil_adapter_core echorig::hil_serial echorig::bridge
           echorig::scenario echorig::control_config PkgConfig::LCM echorig::warnings)
 
 # echorig-hil itself: a thin main.

@@ -50,7 +50,7 @@ add_library(echorig_avr_options STATIC avr_options.cpp)
 add_library(echorig::avr_options ALIAS echorig_avr_options)
 target_include_directories(echorig_avr_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(echorig_avr_options PUBLIC echorig_avr
-                      PRIVATE CLI11::CLI11 echorig::lcm_bridge echorig::warnings)
+                      PRIVATE CLI11::CLI11 echorig::bridge echorig::warnings)
 
 # The emulator loop: board + pty bridge + pacing + AVR_PINS on LCM.
 add_library(echorig_avr_emulator STATIC emulator.cpp)
@@ -58,7 +58,7 @@ add_library(echorig::avr_emulator ALIAS echorig_avr_emulator)
 target_include_directories(echorig_avr_emulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            PRIVATE ${ECHORIG_SOURCE_DIR}/include)
 target_link_libraries(echorig_avr_emulator PUBLIC echorig_avr_options
-                      PRIVATE echorig_avr echorig::lcmtypes nlohmann_json::nlohmann_json
+                      PRIVATE echorig_avr echorig::bridge nlohmann_json::nlohmann_json
                               echorig::warnings)
 
 # echorig-avr itself: a thin main.

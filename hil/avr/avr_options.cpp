@@ -8,7 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "echorig/lcm_bridge.hpp"
+#include "echorig/bridge/channels.hpp"
 
 namespace echorig::avr {
 namespace {
@@ -87,7 +87,7 @@ void add_flags(CLI::App& app, AvrOptions& o, Flags& f) {
       ->type_name("MS")->check(number_in(1, 10000, false, "a period in ms (1..10000)"));
   app.add_option("--lcm-url", o.lcm_url,
                  std::string("LCM URL (default: env LCM_DEFAULT_URL, else ") +
-                     echorig::lcm_bridge::kDefaultLcmUrl + ")")
+                     echorig::bridge::kDefaultLcmUrl + ")")
       ->type_name("URL")->check(non_empty("URL"));
   app.add_option("--freq", f.freq,
                  "CPU clock in Hz, 1000..40000000 (default: the ELF's .mmcu F_CPU, else "
@@ -133,7 +133,7 @@ std::string avr_bad_input_text(const std::string& msg) {
 }
 
 std::string resolve_avr_lcm_url(const std::string& flag) {
-  return echorig::lcm_bridge::resolve_lcm_url(flag.empty() ? nullptr : flag.c_str());
+  return echorig::bridge::resolve_lcm_url(flag.empty() ? nullptr : flag.c_str());
 }
 
 AvrCommandLine parse_avr_command_line(int argc, const char* const* argv) {

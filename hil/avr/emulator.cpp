@@ -18,10 +18,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include <echorig/avr_pins_t.hpp>
 #include <lcm/lcm-cpp.hpp>
 
 #include "board.hpp"
+#include "echorig/bridge/codec.hpp"
 #include "echorig/cli.hpp"
 #include "lockstep_gate.hpp"
 #include "pty_bridge.hpp"
@@ -54,17 +54,16 @@ TickSummary summarize(std::vector<uint32_t> v) {
   return s;
 }
 
-// Publishes the measured pins on AVR_PINS after every completed PWM period.
+// Publishes the measured pins on AVR_PINS after every completed PWM period
+// (the bridge encodes the message).
 class PinsPublisher {
  public:
   PinsPublisher(Board& b, lcm::LCM& lcm) : b_(b), lcm_(lcm) {
-    const auto& ch = b.pins();
-    msg_.nchan = static_cast<int8_t>(ch.size());
-    for (auto* v : {&msg_.high_us, &msg_.period_us}) v->resize(ch.size());
-    for (auto* v : {&msg_.edges, &msg_.periods}) v->resize(ch.size());
-    for (const auto& c : ch) {
-      msg_.pin_port.push_back(static_cast<int8_t>(c.spec.port));
-      msg_.pin_bit.push_back(static_cast<int8_t>(c.spec.bit));
+    for (const auto& c : b.pins()) {
+      bridge::AvrPin p;
+      p.port = static_cast<int8_t>(c.spec.port);
+      p.bit = static_cast<int8_t>(c.spec.bit);
+      msg_.pins.push_back(p);
     }
     b.on_period = [this](size_t idx) { publish(idx); };
   }
@@ -84,21 +83,23 @@ class PinsPublisher {
     msg_.resets = static_cast<int32_t>(b_.resets());
     msg_.updated = static_cast<int8_t>(idx);
     for (size_t i = 0; i < ch.size(); i++) {
-      msg_.high_us[i] = ch[i].have_rise || ch[i].periods ? ch[i].high_us : 0.0;
-      msg_.period_us[i] = ch[i].period_us;
-      msg_.edges[i] = static_cast<int64_t>(ch[i].edges);
-      msg_.periods[i] = static_cast<int64_t>(ch[i].periods);
+      bridge::AvrPin& p = msg_.pins[i];
+      p.high_us = ch[i].have_rise || ch[i].periods ? ch[i].high_us : 0.0;
+      p.period_us = ch[i].period_us;
+      p.edges = static_cast<int64_t>(ch[i].edges);
+      p.periods = static_cast<int64_t>(ch[i].periods);
     }
     msg_.ticks = static_cast<int64_t>(ticks.size());
     msg_.tick_cycles_last = ticks.empty() ? 0 : static_cast<int32_t>(ticks.back());
     msg_.tick_cycles_min = static_cast<int32_t>(tmin_);
     msg_.tick_cycles_max = static_cast<int32_t>(tmax_);
-    lcm_.publish("AVR_PINS", &msg_);
+    const bridge::Datagram g = bridge::to_datagram(msg_);
+    lcm_.publish(g.channel, g.data.data(), static_cast<unsigned>(g.data.size()));
   }
 
   Board& b_;
   lcm::LCM& lcm_;
-  echorig::avr_pins_t msg_{};
+  bridge::AvrPins msg_;
   size_t seen_ = 0;
   uint32_t tmin_ = 0, tmax_ = 0;
 };

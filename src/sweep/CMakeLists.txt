@@ -21,5 +21,5 @@ add_library(echorig::sweep ALIAS echorig_sweep)
 target_include_directories(echorig_sweep PUBLIC ${ECHORIG_SOURCE_DIR}/include)
 target_link_libraries(echorig_sweep
   PUBLIC echorig::report echorig::scenario echorig::core
-  PRIVATE echorig::control_config echorig::lcm_bridge echorig::lcmtypes PkgConfig::YAMLCPP
+  PRIVATE echorig::control_config echorig::bridge PkgConfig::YAMLCPP
           nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads echorig::warnings)

@@ -3,19 +3,18 @@
 #include "echorig/sweep/run_case.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
 
 #include "echorig/control/core_io.hpp"
-#include "echorig/lcm_bridge.hpp"
+#include "echorig/bridge/bridge.hpp"
 #include "echorig/world.hpp"
 
 
 namespace echorig::sweep {
 namespace {
-
-namespace lb = echorig::lcm_bridge;
 
 // The sim's last tick: sim.duration in control periods, rounded up unless
 // it is a whole number to within rounding (as echorig-sim computes it).
@@ -68,16 +67,17 @@ class Loop {
  private:
   // The three sensor messages of this tick, as the controller assembles them.
   std::optional<SensorFrame> sensors() {
-    const SensorFrame frame = world_.sense();
-    const sonar_t sonar = lb::to_sonar_msg(frame);
+    const std::array<bridge::Datagram, 3> g = bridge::sensor_datagrams(0, world_.sense());
     std::optional<SensorFrame> out;
     // The recorder gets the ranges as the SONAR message carries them.
-    if (auto d = lb::decode_sonar(sonar)) {
-      rec_.feed(d->tick, d->sonar);
-      out = asm_.add(*d);
+    if (auto d = bridge::decode_sonar(g[0].data.data(), g[0].data.size())) {
+      rec_.feed(d->msg.tick, d->msg.sonar);
+      out = asm_.add(d->msg);
     }
-    if (auto d = lb::decode_compass(lb::to_compass_msg(frame))) out = asm_.add(*d);
-    if (auto d = lb::decode_encoders(lb::to_encoders_msg(frame))) out = asm_.add(*d);
+    if (auto d = bridge::decode_compass(g[1].data.data(), g[1].data.size()))
+      out = asm_.add(d->msg);
+    if (auto d = bridge::decode_encoders(g[2].data.data(), g[2].data.size()))
+      out = asm_.add(d->msg);
     return out;
   }
 
@@ -87,10 +87,11 @@ class Loop {
     wf_step(&state_, &params_, &in, &out);
     const ServoCommand cmd{static_cast<int32_t>(out.left_pulse_us),
                            static_cast<int32_t>(out.right_pulse_us)};
-    const wheel_cmd_t w = lb::to_wheel_cmd_msg(f.tick, f.utime, cmd);
+    const std::string w = bridge::encode(0, bridge::WheelCommand{f.tick, f.utime, cmd});
     rec_.feed(f.tick, cmd);
     rec_.feed(status_of(f.tick, f.utime, out));
-    if (auto d = lb::decode_wheel_cmd(w); d && d->tick == world_.tick()) world_.set_command(d->cmd);
+    if (auto d = bridge::decode_wheel_cmd(w.data(), w.size()); d && d->msg.tick == world_.tick())
+      world_.set_command(d->msg.cmd);
   }
 
   void finish(const std::string& reason) {
@@ -109,7 +110,7 @@ class Loop {
   report::RunRecorder rec_;
   wf_params_t params_;
   wf_state_t state_{};
-  lb::TickAssembler asm_;
+  bridge::TickAssembler asm_;
 };
 
 }  // namespace

@@ -343,7 +343,7 @@ void AdapterCore::handle_frame(const hil_frame_t& f, int64_t now_us) {
       ::hil_error_t e;
       if (hil_unpack_error(&f, &e) != HIL_OK) break;
       ++rx_error_;
-      echorig::hil_error_t m{};
+      bridge::HilError m;
       m.code = e.code;
       m.text = hil_error_text(e.code);
       m.detail = e.detail;
@@ -372,7 +372,7 @@ void AdapterCore::handle_boot(const ::hil_boot_t& b, int64_t now_us) {
   seen_boot_ = true;
   note_uptime(b.uptime_ms, now_us, "BOOT");
 
-  echorig::hil_boot_t m{};
+  bridge::HilBoot m;
   m.fw_major = b.fw_major;
   m.fw_minor = b.fw_minor;
   m.fw_patch = b.fw_patch;
@@ -499,23 +499,20 @@ void AdapterCore::publish_answer(const Pending& p, const ::hil_command_t& c, int
   have_answered_ = true;
   last_answered_tick_ = p.tick;
 
-  wheel_cmd_t w{};
-  w.utime = p.utime;
-  w.tick = p.tick;
-  w.left_pulse_us = c.out.left_pulse_us;
-  w.right_pulse_us = c.out.right_pulse_us;
-  out_.wheel_cmds.push_back(w);
+  const ServoCommand cmd{c.out.left_pulse_us, c.out.right_pulse_us};
+  out_.wheel_cmds.push_back(bridge::WheelCommand{p.tick, p.utime, cmd});
 
-  controller_status_t s{};
+  // The values are computed in float, as the controller_status_t fields
+  // they are sent in (the bridge's float cast is then exact).
+  bridge::ControllerStatus s;
   s.utime = p.utime;
   s.tick = p.tick;
-  s.step = static_cast<int8_t>(c.out.step);
-  s.events = static_cast<int8_t>(c.out.events);
-  s.e_k_m = static_cast<float>(c.out.e_k_mm) / 1000.0f;
-  s.v1_rad_s = static_cast<float>(c.out.v1_mrad_s) / 1000.0f;
-  s.v2_rad_s = static_cast<float>(c.out.v2_mrad_s) / 1000.0f;
-  s.left_pulse_us = c.out.left_pulse_us;
-  s.right_pulse_us = c.out.right_pulse_us;
+  s.step = c.out.step;
+  s.events = c.out.events;
+  s.e_k_m = static_cast<double>(static_cast<float>(c.out.e_k_mm) / 1000.0f);
+  s.v1_rad_s = static_cast<double>(static_cast<float>(c.out.v1_mrad_s) / 1000.0f);
+  s.v2_rad_s = static_cast<double>(static_cast<float>(c.out.v2_mrad_s) / 1000.0f);
+  s.cmd = cmd;
   s.sensors_stale = (c.flags & HIL_FLAG_STALE) != 0;
   s.dropped_messages = static_cast<int32_t>(std::min<int64_t>(lcm_dropped_, INT32_MAX));
   out_.controller_status.push_back(s);
@@ -524,7 +521,7 @@ void AdapterCore::publish_answer(const Pending& p, const ::hil_command_t& c, int
 void AdapterCore::handle_status(const ::hil_status_t& st, int64_t now_us) {
   bool reset = seen_boot_ && st.uptime_ms < last_uptime_ms_;
   note_uptime(st.uptime_ms, now_us, "STATUS");
-  echorig::hil_status_t m{};
+  bridge::HilStatus m;
   m.uptime_ms = st.uptime_ms;
   m.steps = st.steps;
   m.last_tick = st.last_tick;
@@ -624,8 +621,8 @@ Outbox AdapterCore::take_outbox() {
   return o;
 }
 
-hil_stats_t AdapterCore::stats() const {
-  hil_stats_t m{};
+bridge::HilStats AdapterCore::stats() const {
+  bridge::HilStats m;
   m.port = cfg_.port;
   m.baud = cfg_.baud;
   m.state = link_state_name(state_);

@@ -18,15 +18,14 @@
 #include <string>
 #include <vector>
 
-#include "echorig/hil/adapter_core.hpp"  // first: silences lcm-gen's warnings
+#include "echorig/bridge/bridge.hpp"
 #include "echorig/cli.hpp"
 #include "echorig/control/core_io.hpp"
+#include "echorig/hil/adapter_core.hpp"
 #include "echorig/hil/serial_port.hpp"
-#include "echorig/bridge/codec.hpp"
-#include "echorig/lcm_bridge.hpp"
 #include "echorig/scenario_io.hpp"
 
-namespace lb = echorig::lcm_bridge;
+namespace bridge = echorig::bridge;
 using echorig::hil::AdapterConfig;
 using echorig::hil::AdapterCore;
 using echorig::hil::AdapterOptions;
@@ -84,11 +83,11 @@ class Adapter {
     // machine). Ticks must not be lost silently: keep a deep queue; stale
     // ticks are superseded by the TickAssembler anyway.
     for (lcm::Subscription* sub :
-         {lcm_.subscribe(lb::kChannelSonar, &Adapter::on_sonar, this),
-          lcm_.subscribe(lb::kChannelCompass, &Adapter::on_compass, this),
-          lcm_.subscribe(lb::kChannelEncoders, &Adapter::on_encoders, this),
-          lcm_.subscribe(lb::kChannelSimEvent, &Adapter::on_sim_event, this)}) {
-      if (sub != nullptr) sub->setQueueCapacity(lb::kSubscriptionQueue);
+         {lcm_.subscribe(bridge::kChannelSonar, &Adapter::on_sonar, this),
+          lcm_.subscribe(bridge::kChannelCompass, &Adapter::on_compass, this),
+          lcm_.subscribe(bridge::kChannelEncoders, &Adapter::on_encoders, this),
+          lcm_.subscribe(bridge::kChannelSimEvent, &Adapter::on_sim_event, this)}) {
+      if (sub != nullptr) sub->setQueueCapacity(bridge::kSubscriptionQueue);
     }
   }
 
@@ -147,7 +146,7 @@ class Adapter {
     drain();
     write_some();
     publish_stats();
-    const echorig::hil_stats_t st = core_.stats();
+    const bridge::HilStats st = core_.stats();
     info("echorig-hil: " + std::string(finished_ ? "run finished" : "signal") + ": " +
          std::to_string(st.answered) + " ticks answered, " + std::to_string(st.no_answer) +
          " unanswered, " + std::to_string(st.retries) + " retries, " +
@@ -240,34 +239,33 @@ class Adapter {
     }
   }
 
+  void publish(const bridge::Datagram& g) {
+    lcm_.publish(g.channel, g.data.data(), static_cast<unsigned>(g.data.size()));
+  }
+
   void drain() {
     echorig::hil::Outbox o = core_.take_outbox();
     if (o.empty()) return;
     const int64_t now = wall_us();
-    // Answers carry the run id of the ticks they answer.
-    for (auto m : o.wheel_cmds) {
-      m.run_id = run_id_;
-      lcm_.publish(lb::kChannelWheelCmd, &m);
+    // Answers carry the run id of the ticks they answer; the HIL_* messages
+    // are stamped with the wall clock here.
+    for (const bridge::WheelCommand& m : o.wheel_cmds) {
+      publish(bridge::to_datagram(run_id_, m));
       if (!last_cmd_ || m.tick >= last_cmd_->tick) last_cmd_ = m;
     }
-    for (auto m : o.controller_status) {
-      m.run_id = run_id_;
-      lcm_.publish(lb::kChannelControllerStatus, &m);
-    }
-    for (auto m : o.boots) {
-      m.run_id = run_id_;
+    for (const bridge::ControllerStatus& m : o.controller_status)
+      publish(bridge::to_datagram(run_id_, m));
+    for (bridge::HilBoot& m : o.boots) {
       m.utime = now;
-      lcm_.publish(echorig::hil::kChannelHilBoot, &m);
+      publish(bridge::to_datagram(run_id_, m));
     }
-    for (auto m : o.statuses) {
-      m.run_id = run_id_;
+    for (bridge::HilStatus& m : o.statuses) {
       m.utime = now;
-      lcm_.publish(echorig::hil::kChannelHilStatus, &m);
+      publish(bridge::to_datagram(run_id_, m));
     }
-    for (auto m : o.errors) {
-      m.run_id = run_id_;
+    for (bridge::HilError& m : o.errors) {
       m.utime = now;
-      lcm_.publish(echorig::hil::kChannelHilError, &m);
+      publish(bridge::to_datagram(run_id_, m));
     }
     for (const LogLine& l : o.logs) {
       if (l.level == LogLine::Info && opt_.quiet) continue;
@@ -278,11 +276,10 @@ class Adapter {
   }
 
   void publish_stats() {
-    echorig::hil_stats_t s = core_.stats();
+    bridge::HilStats s = core_.stats();
     s.utime = wall_us();
-    s.run_id = run_id_;
     s.connected = fd_ >= 0;
-    lcm_.publish(echorig::hil::kChannelHilStats, &s);
+    publish(bridge::to_datagram(run_id_, s));
   }
 
   void lcm_bad(const std::string& channel, const std::string& why) {
@@ -322,7 +319,7 @@ class Adapter {
       // The sim re-sent a tick it has no answer for: publish our answer
       // again, or give the tick to the MCU again if it never answered.
       if (last_cmd_ && last_cmd_->tick == d->msg.tick) {
-        lcm_.publish(lb::kChannelWheelCmd, &*last_cmd_);
+        publish(bridge::to_datagram(run_id_, *last_cmd_));
       } else {
         core_.on_sensor_frame(*last_frame_, mono_us());
         drain();
@@ -367,9 +364,9 @@ class Adapter {
   int64_t run_id_ = 0;
   uint64_t other_runs_ = 0;
   std::optional<echorig::SensorFrame> last_frame_;  // the last complete tick
-  std::optional<echorig::wheel_cmd_t> last_cmd_;    // the newest answer published
+  std::optional<bridge::WheelCommand> last_cmd_;    // the newest answer published
   lcm::LCM lcm_;
-  lb::TickAssembler assembler_;
+  bridge::TickAssembler assembler_;
   int fd_ = -1;
   bool fatal_ = false;
   bool finished_ = false;
@@ -418,7 +415,7 @@ int run_adapter(const AdapterOptions& opt) {
 
   echorig::cli::install_stop_handler(on_signal);
 
-  const std::string url = lb::resolve_lcm_url(opt.lcm_url.empty() ? nullptr : opt.lcm_url.c_str());
+  const std::string url = bridge::resolve_lcm_url(opt.lcm_url.empty() ? nullptr : opt.lcm_url.c_str());
   Adapter a(opt, cfg, url);
   if (!a.lcm_good()) {
     std::fprintf(stderr, "echorig-hil: cannot open LCM at %s\n", url.c_str());

@@ -9,7 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "echorig/hil/serial_port.hpp"
-#include "echorig/lcm_bridge.hpp"
+#include "echorig/bridge/channels.hpp"
 
 namespace echorig {
 namespace hil {
@@ -82,7 +82,7 @@ void add_flags(CLI::App& app, AdapterOptions& o, Flags& f) {
       ->type_name("N")->check(baud_check());
   app.add_option("--lcm-url", o.lcm_url,
                  std::string("LCM URL (default: $LCM_DEFAULT_URL, else ") +
-                     echorig::lcm_bridge::kDefaultLcmUrl + ")")
+                     echorig::bridge::kDefaultLcmUrl + ")")
       ->type_name("URL")->check(non_empty("URL"));
   app.add_option("--stats-period", f.stats,
                  "seconds between HIL_STATS messages, 0.05..3600 (default 1)")

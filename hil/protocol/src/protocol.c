@@ -525,9 +525,74 @@ int hil_unpack_status(const hil_frame_t *f, hil_status_t *s) {
   return HIL_OK;
 }
 
+/* The PARAMS parts, one body layout each (p = the body after the part
+ * byte; check_frame has checked its length). Static with one caller each,
+ * so avr-gcc inlines them: the split costs no flash. */
+static void unpack_scalars(const uint8_t *p, wf_params_t *prm) {
+  prm->target_az_ddeg = get_u16(p);
+  prm->wall_side = p[2];
+  prm->echo_us_per_cm = get_u16(p + 3);
+  prm->safe_D_mm = get_u16(p + 5);
+  prm->d_mm = get_u16(p + 7);
+  prm->kp1_q16 = get_i32(p + 9);
+  prm->kd1_q16 = get_i32(p + 13);
+  prm->kp2_q16 = get_i32(p + 17);
+  prm->kd2_q16 = get_i32(p + 21);
+  prm->step1_v1_mrad_s = get_i16(p + 25);
+  prm->step2_v1_mrad_s = get_i16(p + 27);
+  prm->step2_v2_mrad_s = get_i16(p + 29);
+  prm->step3_v1_mrad_s = get_i16(p + 31);
+  prm->v2_limit_mrad_s = get_i16(p + 33);
+  prm->leave_window_ddeg = get_u16(p + 35);
+  prm->wheel_radius_um = get_u16(p + 37);
+  prm->half_track_um = get_u16(p + 39);
+}
+
+static void unpack_curve(const uint8_t *p, wf_curve_t *c) {
+  uint8_t i, n = p[0];
+  c->n = n;
+  ++p;
+  for (i = 0; i < WF_CURVE_MAX; ++i) {
+    if (i < n) {
+      c->wheel_mrad_s[i] = get_i16(p);
+      c->pulse_us[i] = get_u16(p + 2);
+      p += 4;
+    } else {
+      c->wheel_mrad_s[i] = 0;
+      c->pulse_us[i] = 0;
+    }
+  }
+}
+
+static void unpack_ext(const uint8_t *p, wf_params_t *prm) {
+  prm->gate_mm = get_u16(p);
+  prm->align_fallback_ddeg = get_u16(p + 2);
+  prm->blind_v2_mrad_s = get_u16(p + 4);
+  prm->front_guard_mm = get_u16(p + 6);
+  prm->max_hits = p[8];
+  prm->goal = p[9];
+  prm->target_x_mm = get_i16(p + 10);
+  prm->target_y_mm = get_i16(p + 12);
+  prm->tolerance_mm = get_u16(p + 14);
+  prm->half_tick_q10 = get_u16(p + 16);
+  prm->turn_v2_mrad_s = get_i16(p + 18);
+}
+
+static int unpack_link(const uint8_t *p, hil_link_params_t *link) {
+  hil_link_params_t v;
+  v.period_ms = get_u16(p);
+  v.stale_periods = p[2];
+  if (v.period_ms < 10u || v.period_ms > 1000u || v.stale_periods == 0) {
+    return HIL_E_VALUE;
+  }
+  *link = v;
+  return HIL_OK;
+}
+
 int hil_unpack_params(const hil_frame_t *f, wf_params_t *prm,
                       hil_link_params_t *link, uint8_t *part) {
   const uint8_t *p;
+  uint8_t which;
   int rc;
   if (f != NULL && f->type == HIL_T_PARAMS && f->len >= 1 && f->body &&
       part != NULL) {
@@ -537,82 +602,29 @@ int hil_unpack_params(const hil_frame_t *f, wf_params_t *prm,
   if (rc != HIL_OK) {
     return rc;
   }
+  which = f->body[0];
   p = f->body + 1;
-  switch (f->body[0]) {
+  if (which == HIL_PARAMS_APPLY) {
+    return HIL_OK;
+  }
+  if (which == HIL_PARAMS_LINK) {
+    return link == NULL ? HIL_E_VALUE : unpack_link(p, link);
+  }
+  if (prm == NULL) {
+    return HIL_E_VALUE;
+  }
+  switch (which) {
     case HIL_PARAMS_SCALARS:
-      if (prm == NULL) {
-        return HIL_E_VALUE;
-      }
-      prm->target_az_ddeg = get_u16(p);
-      prm->wall_side = p[2];
-      prm->echo_us_per_cm = get_u16(p + 3);
-      prm->safe_D_mm = get_u16(p + 5);
-      prm->d_mm = get_u16(p + 7);
-      prm->kp1_q16 = get_i32(p + 9);
-      prm->kd1_q16 = get_i32(p + 13);
-      prm->kp2_q16 = get_i32(p + 17);
-      prm->kd2_q16 = get_i32(p + 21);
-      prm->step1_v1_mrad_s = get_i16(p + 25);
-      prm->step2_v1_mrad_s = get_i16(p + 27);
-      prm->step2_v2_mrad_s = get_i16(p + 29);
-      prm->step3_v1_mrad_s = get_i16(p + 31);
-      prm->v2_limit_mrad_s = get_i16(p + 33);
-      prm->leave_window_ddeg = get_u16(p + 35);
-      prm->wheel_radius_um = get_u16(p + 37);
-      prm->half_track_um = get_u16(p + 39);
+      unpack_scalars(p, prm);
       return HIL_OK;
     case HIL_PARAMS_LEFT:
-    case HIL_PARAMS_RIGHT: {
-      wf_curve_t *c;
-      uint8_t i, n = p[0];
-      if (prm == NULL) {
-        return HIL_E_VALUE;
-      }
-      c = (f->body[0] == HIL_PARAMS_LEFT) ? &prm->left : &prm->right;
-      c->n = n;
-      ++p;
-      for (i = 0; i < WF_CURVE_MAX; ++i) {
-        if (i < n) {
-          c->wheel_mrad_s[i] = get_i16(p);
-          c->pulse_us[i] = get_u16(p + 2);
-          p += 4;
-        } else {
-          c->wheel_mrad_s[i] = 0;
-          c->pulse_us[i] = 0;
-        }
-      }
+      unpack_curve(p, &prm->left);
       return HIL_OK;
-    }
+    case HIL_PARAMS_RIGHT:
+      unpack_curve(p, &prm->right);
+      return HIL_OK;
     case HIL_PARAMS_EXT:
-      if (prm == NULL) {
-        return HIL_E_VALUE;
-      }
-      prm->gate_mm = get_u16(p);
-      prm->align_fallback_ddeg = get_u16(p + 2);
-      prm->blind_v2_mrad_s = get_u16(p + 4);
-      prm->front_guard_mm = get_u16(p + 6);
-      prm->max_hits = p[8];
-      prm->goal = p[9];
-      prm->target_x_mm = get_i16(p + 10);
-      prm->target_y_mm = get_i16(p + 12);
-      prm->tolerance_mm = get_u16(p + 14);
-      prm->half_tick_q10 = get_u16(p + 16);
-      prm->turn_v2_mrad_s = get_i16(p + 18);
-      return HIL_OK;
-    case HIL_PARAMS_LINK: {
-      hil_link_params_t v;
-      if (link == NULL) {
-        return HIL_E_VALUE;
-      }
-      v.period_ms = get_u16(p);
-      v.stale_periods = p[2];
-      if (v.period_ms < 10u || v.period_ms > 1000u || v.stale_periods == 0) {
-        return HIL_E_VALUE;
-      }
-      *link = v;
-      return HIL_OK;
-    }
-    case HIL_PARAMS_APPLY:
+      unpack_ext(p, prm);
       return HIL_OK;
     default:
       return HIL_E_VALUE; /* not reached: body_len_ok rejects it */

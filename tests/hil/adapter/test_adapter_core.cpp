@@ -52,11 +52,11 @@ struct Harness {
   std::function<void(std::vector<uint8_t>&)> pc_to_mcu, mcu_to_pc;  // manglers
   std::deque<std::pair<int64_t, std::vector<uint8_t>>> to_mcu, to_pc;
 
-  std::vector<echorig::wheel_cmd_t> cmds;
-  std::vector<echorig::controller_status_t> status;
-  std::vector<echorig::hil_boot_t> boots;
-  std::vector<echorig::hil_status_t> statuses;
-  std::vector<echorig::hil_error_t> errors;
+  std::vector<echorig::bridge::WheelCommand> cmds;
+  std::vector<echorig::bridge::ControllerStatus> status;
+  std::vector<echorig::bridge::HilBoot> boots;
+  std::vector<echorig::bridge::HilStatus> statuses;
+  std::vector<echorig::bridge::HilError> errors;
   std::vector<LogLine> logs;
   std::vector<std::vector<uint8_t>> pc_sent;  // every chunk the core wrote
 
@@ -170,19 +170,19 @@ TEST(HilAdapterCore, BringUpLoadsScenarioParamsAndRelaysEveryTick) {
     h.core.on_sensor_frame(frame(k), h.now);
     h.run(5000);
     ASSERT_EQ(h.cmds.size(), static_cast<size_t>(k + 1)) << "tick " << k;
-    const echorig::wheel_cmd_t& c = h.cmds.back();
+    const echorig::bridge::WheelCommand& c = h.cmds.back();
     EXPECT_EQ(c.tick, k);
     EXPECT_EQ(c.utime, frame(k).utime);
-    EXPECT_EQ(c.left_pulse_us, want[static_cast<size_t>(k)].left_pulse_us) << "tick " << k;
-    EXPECT_EQ(c.right_pulse_us, want[static_cast<size_t>(k)].right_pulse_us) << "tick " << k;
-    const echorig::controller_status_t& s = h.status.back();
+    EXPECT_EQ(c.cmd.left_pulse_us, want[static_cast<size_t>(k)].left_pulse_us) << "tick " << k;
+    EXPECT_EQ(c.cmd.right_pulse_us, want[static_cast<size_t>(k)].right_pulse_us) << "tick " << k;
+    const echorig::bridge::ControllerStatus& s = h.status.back();
     EXPECT_EQ(s.tick, k);
     EXPECT_EQ(s.step, want[static_cast<size_t>(k)].step);
     EXPECT_EQ(s.events, want[static_cast<size_t>(k)].events);
-    EXPECT_FLOAT_EQ(s.e_k_m, static_cast<float>(want[static_cast<size_t>(k)].e_k_mm) / 1000.0f);
+    EXPECT_FLOAT_EQ(static_cast<float>(s.e_k_m), static_cast<float>(want[static_cast<size_t>(k)].e_k_mm) / 1000.0f);
     EXPECT_FALSE(s.sensors_stale);
   }
-  echorig::hil_stats_t st = h.core.stats();
+  echorig::bridge::HilStats st = h.core.stats();
   EXPECT_EQ(st.state, "running");
   EXPECT_EQ(st.sensor_ticks, n);
   EXPECT_EQ(st.answered, n);
@@ -240,7 +240,7 @@ TEST(HilAdapterCore, NoAnswerIsRetriedThenGivenUpWithALogLine) {
   h.run((retries + 1) * timeout + 5000);
   EXPECT_TRUE(h.cmds.empty());
   EXPECT_EQ(h.mcu.sensors, static_cast<uint32_t>(retries + 1));  // first try + retries
-  echorig::hil_stats_t st = h.core.stats();
+  echorig::bridge::HilStats st = h.core.stats();
   EXPECT_EQ(st.retries, retries);
   EXPECT_EQ(st.no_answer, 1);
   EXPECT_TRUE(h.logged("tick 0: no COMMAND from the MCU"));
@@ -262,10 +262,10 @@ TEST(HilAdapterCore, LostCommandIsRecoveredByARepeatWithoutASecondStep) {
   h.run(h.core.answer_timeout_us() + 5000);
   ASSERT_EQ(h.cmds.size(), 1u);
   std::vector<wf_output_t> want = expected_outputs(test_config().params, 1);
-  EXPECT_EQ(h.cmds[0].left_pulse_us, want[0].left_pulse_us);
+  EXPECT_EQ(h.cmds[0].cmd.left_pulse_us, want[0].left_pulse_us);
   EXPECT_EQ(h.mcu.steps, 1u);
   EXPECT_EQ(h.mcu.repeats, 1u);
-  echorig::hil_stats_t st = h.core.stats();
+  echorig::bridge::HilStats st = h.core.stats();
   EXPECT_EQ(st.retries, 1);
   EXPECT_EQ(st.answered, 1);
   EXPECT_EQ(st.latency_samples, 0);  // retried ticks are not latency samples
@@ -296,7 +296,7 @@ TEST(HilAdapterCore, McuResetMidRunIsLoggedAndParamsAreReloaded) {
   EXPECT_TRUE(h.logged("MCU reset (cause: watchdog"));
   EXPECT_EQ(h.mcu.params_applied, 2u);
   EXPECT_TRUE(hiltest::same(h.mcu.params(), test_config().params));
-  echorig::hil_stats_t st = h.core.stats();
+  echorig::bridge::HilStats st = h.core.stats();
   EXPECT_EQ(st.mcu_resets, 1);
   EXPECT_EQ(st.params_loads, 2);
   h.core.on_sensor_frame(frame(5), h.now);
@@ -336,7 +336,7 @@ TEST(HilAdapterCore, GarbageAndTruncatedFramesAreCountedAndLoggedAtMostOncePerSe
     h.core.on_sensor_frame(frame(k++), h.now);
     h.run(100000);
   }
-  echorig::hil_stats_t st = h.core.stats();
+  echorig::bridge::HilStats st = h.core.stats();
   EXPECT_EQ(st.answered, 40);
   EXPECT_GT(st.crc_errors + st.framing_errors, 40);
   EXPECT_EQ(st.resyncs, st.crc_errors + st.framing_errors + st.version_errors +
@@ -362,7 +362,7 @@ TEST(HilAdapterCore, ReconnectToAnMcuThatKeptRunningNeedsNoReload) {
   EXPECT_EQ(h.core.state(), LinkState::Running);
   EXPECT_EQ(h.mcu.params_applied, 1u);
   EXPECT_TRUE(h.logged("kept its parameters"));
-  echorig::hil_stats_t st = h.core.stats();
+  echorig::bridge::HilStats st = h.core.stats();
   EXPECT_EQ(st.reconnects, 1);
   EXPECT_EQ(st.not_ready, 1);
   h.core.on_sensor_frame(frame(2), h.now);
@@ -431,7 +431,7 @@ TEST(HilAdapterCore, SupersededTickStillPublishedWhenItsAnswerComesInTime) {
   ASSERT_EQ(h.cmds.size(), 2u);
   EXPECT_EQ(h.cmds[0].tick, 0);
   EXPECT_EQ(h.cmds[1].tick, 1);
-  echorig::hil_stats_t st = h.core.stats();
+  echorig::bridge::HilStats st = h.core.stats();
   EXPECT_EQ(st.answered, 2);
   EXPECT_EQ(st.no_answer, 0);
   EXPECT_EQ(st.retries, 0);
@@ -474,7 +474,7 @@ TEST(HilAdapterCore, LockstepWaitsForEveryAnswerInEmulatedTimeOnly) {
   h.run(7000000);
   ASSERT_EQ(h.cmds.size(), 2u);
   EXPECT_EQ(h.cmds[1].tick, 1);
-  echorig::hil_stats_t st = h.core.stats();
+  echorig::bridge::HilStats st = h.core.stats();
   EXPECT_EQ(st.retries, 0);
   EXPECT_EQ(st.no_answer, 0);
   EXPECT_EQ(st.tx_sensor, 2);

@@ -10,7 +10,14 @@
 #include <lcm/lcm-cpp.hpp>
 #include <string>
 
-#include "echorig/hil/adapter_core.hpp"  // first: silences lcm-gen's warnings
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#include <echorig/controller_status_t.hpp>
+#include <echorig/hil_boot_t.hpp>
+#include <echorig/hil_stats_t.hpp>
+#pragma GCC diagnostic pop
+
+#include "echorig/hil/adapter_core.hpp"
 #include "echorig/control/core_io.hpp"
 #include "echorig/lcm_bridge.hpp"
 #include "echorig/scenario.hpp"
@@ -39,8 +46,8 @@ struct Bus {
   explicit Bus(const std::string& url) : lcm(url) {
     lcm.subscribe(lb::kChannelWheelCmd, &Bus::on_cmd, this);
     lcm.subscribe(lb::kChannelControllerStatus, &Bus::on_status, this);
-    lcm.subscribe(echorig::hil::kChannelHilStats, &Bus::on_stats, this);
-    lcm.subscribe(echorig::hil::kChannelHilBoot, &Bus::on_boot, this);
+    lcm.subscribe(echorig::bridge::kChannelHilStats, &Bus::on_stats, this);
+    lcm.subscribe(echorig::bridge::kChannelHilBoot, &Bus::on_boot, this);
   }
   void on_cmd(const lcm::ReceiveBuffer*, const std::string&, const echorig::wheel_cmd_t* m) {
     cmds.push_back(*m);

@@ -13,7 +13,14 @@
 #include <lcm/lcm-cpp.hpp>
 #include <string>
 
-#include "echorig/hil/adapter_core.hpp"  // first: silences lcm-gen's warnings
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#include <echorig/controller_status_t.hpp>
+#include <echorig/hil_boot_t.hpp>
+#include <echorig/hil_stats_t.hpp>
+#pragma GCC diagnostic pop
+
+#include "echorig/hil/adapter_core.hpp"
 #include "echorig/lcm_bridge.hpp"
 #include "pty_support.hpp"
 
@@ -33,7 +40,7 @@ struct Watch {
   int64_t wheel_cmds = 0;
   explicit Watch(const std::string& url) : lcm(url) {
     lcm.subscribe(lb::kChannelSimEvent, &Watch::on_event, this);
-    lcm.subscribe(echorig::hil::kChannelHilStats, &Watch::on_stats, this);
+    lcm.subscribe(echorig::bridge::kChannelHilStats, &Watch::on_stats, this);
     lcm.subscribe(lb::kChannelWheelCmd, &Watch::on_cmd, this);
   }
   void on_event(const lcm::ReceiveBuffer*, const std::string&, const echorig::sim_event_t* m) {

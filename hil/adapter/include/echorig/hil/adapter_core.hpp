@@ -1,14 +1,19 @@
 // echorig-hil's logic, free of I/O: the link state machine between the LCM
-// side (sensor ticks in, WHEEL_CMD / CONTROLLER_STATUS / HIL_* out) and the
-// serial side (bytes of the HIL wire protocol, hil/README.md).
+// side (sensor ticks in; wheel commands, controller status and the HIL_*
+// messages out) and the serial side (bytes of the HIL wire protocol,
+// hil/README.md).
 //
-// Naming: protocol.h's C structs (::hil_boot_t, ::hil_status_t,
-// ::hil_error_t) and the LCM messages (echorig::hil_boot_t, ...) share names;
-// inside namespace echorig the unqualified name is the LCM message, so the C
-// structs are always written with a leading ::.
+// AdapterCore speaks plain structs only: SensorFrame in, the bridge's
+// WheelCommand / ControllerStatus / Hil* out (echorig/bridge/messages.hpp).
+// The shell (adapter_loop.cpp) turns them into LCM datagrams with the
+// bridge's encoders, stamped with the run id it follows.
 //
-// The shell (hil/adapter/src/main.cpp) owns the serial fd, the LCM object and
-// the clocks; it feeds events into AdapterCore and drains its outbox:
+// Naming: protocol.h's C structs (::hil_boot_t, ::hil_status_t, ...) are
+// global; they are always written with a leading :: here, so a reader never
+// mistakes them for LCM messages.
+//
+// The shell owns the serial fd, the LCM object and the clocks; it feeds
+// events into AdapterCore and drains its outbox:
 //   on_connected / on_disconnected   device opened / lost
 //   on_serial_bytes                  bytes read from the device
 //   on_sensor_frame                  a complete tick (TickAssembler)
@@ -23,30 +28,14 @@
 #include <string>
 #include <vector>
 
-// lcm-gen's C++ for string members trips -Wconversion; not our code.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#include <echorig/controller_status_t.hpp>
-#include <echorig/hil_boot_t.hpp>
-#include <echorig/hil_error_t.hpp>
-#include <echorig/hil_stats_t.hpp>
-#include <echorig/hil_status_t.hpp>
-#include <echorig/sim_event_t.hpp>
-#include <echorig/wheel_cmd_t.hpp>
-#pragma GCC diagnostic pop
-
+#include "echorig/bridge/messages.hpp"
+#include "echorig/bridge/outbox.hpp"
 #include "echorig/control/wallfollow.h"
 #include "echorig/hil/protocol.h"
 #include "echorig/world.hpp"
 
 namespace echorig {
 namespace hil {
-
-// LCM channels of the adapter's own messages.
-constexpr const char* kChannelHilBoot = "HIL_BOOT";
-constexpr const char* kChannelHilStatus = "HIL_STATUS";
-constexpr const char* kChannelHilError = "HIL_ERROR";
-constexpr const char* kChannelHilStats = "HIL_STATS";
 
 struct AdapterConfig {
   wf_params_t params{};           // sent as PARAMS SCALARS/LEFT/RIGHT
@@ -83,20 +72,17 @@ const char* link_state_name(LinkState s);
 std::string reset_cause_text(uint8_t cause);  // "watchdog", "power-on+brown-out", "unknown"
 const char* hil_error_text(int code);         // "crc", "stale", ...
 
-struct LogLine {
-  enum Level { Info, Warn, Error } level;
-  std::string text;
-};
+using LogLine = bridge::LogLine;
 
 // What the shell must publish (utime fields are left 0: the shell stamps the
-// HIL_* messages with its wall clock; WHEEL_CMD / CONTROLLER_STATUS carry the
-// sensor tick's utime already).
+// HIL_* messages with its wall clock; wheel commands and controller status
+// carry the sensor tick's utime already).
 struct Outbox {
-  std::vector<wheel_cmd_t> wheel_cmds;
-  std::vector<controller_status_t> controller_status;
-  std::vector<hil_boot_t> boots;
-  std::vector<hil_status_t> statuses;
-  std::vector<hil_error_t> errors;
+  std::vector<bridge::WheelCommand> wheel_cmds;
+  std::vector<bridge::ControllerStatus> controller_status;
+  std::vector<bridge::HilBoot> boots;
+  std::vector<bridge::HilStatus> statuses;
+  std::vector<bridge::HilError> errors;
   std::vector<LogLine> logs;
   bool empty() const {
     return wheel_cmds.empty() && controller_status.empty() && boots.empty() &&
@@ -128,7 +114,7 @@ class AdapterCore {
   Outbox take_outbox();
 
   // The statistics message (utime left 0; latency over the run).
-  hil_stats_t stats() const;
+  bridge::HilStats stats() const;
   // Counters for the shell (lcm_dropped) and tests.
   void count_lcm_dropped() { ++lcm_dropped_; }
   LinkState state() const { return state_; }
