@@ -2,8 +2,6 @@
 #include "avr_core.hpp"
 
 #include <cstring>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 
 #include <sim_avr.h>
@@ -29,7 +27,6 @@ struct AvrCore::Impl {
 
   // 2000 cycles one instruction at a time; cycles spent while PA0 is high
   // are charged to the instruction's byte address.
-  FILE* trace = std::getenv("WF_TRACE") ? std::fopen(std::getenv("WF_TRACE"), "w") : nullptr;
   bool step_profiled() {
     avr_t* a = board->raw();
     const uint64_t end = board->cycle() + 2000;
@@ -39,7 +36,6 @@ struct AvrCore::Impl {
       const bool high = board->pins()[0].level;
       if (board->run_until(c0 + 1) != 0) return false;
       if (high) (*profile)[pc] += board->cycle() - c0;
-      if (high && trace) std::fprintf(trace, "%x %llu\n", pc, (unsigned long long)(board->cycle() - c0));
     }
     return true;
   }
