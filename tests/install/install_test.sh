@@ -21,8 +21,14 @@ for f in bin/echorig libexec/echorig/echorig-sim libexec/echorig/echorig-control
   [ -e "$PREFIX/$f" ] || fail "not installed: $f"
 done
 
+# A consumer of libraries built with sanitizers (ECHORIG_PRESET=debug-asan)
+# must link their runtime: it gets the build tree's compile and link flags.
+cache_flag() { sed -n "s/^$1:[A-Z]*=//p" "$BUILD/CMakeCache.txt" | head -1; }
+FLAGS=(-DCMAKE_C_FLAGS="$(cache_flag CMAKE_C_FLAGS)" -DCMAKE_CXX_FLAGS="$(cache_flag CMAKE_CXX_FLAGS)"
+       -DCMAKE_EXE_LINKER_FLAGS="$(cache_flag CMAKE_EXE_LINKER_FLAGS)")
+
 # The outside project sees only the prefix (no package registry, no build tree).
-"$CMAKE" -S "$SRC/tests/install/consumer" -B "$TMP/consumer" -G Ninja \
+"$CMAKE" -S "$SRC/tests/install/consumer" -B "$TMP/consumer" -G Ninja "${FLAGS[@]}" \
   -DCMAKE_MAKE_PROGRAM="$NINJA" -DCMAKE_PREFIX_PATH="$PREFIX" \
   -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_BUILD_TYPE=Release >"$TMP/configure.log" \
   || { cat "$TMP/configure.log"; fail "consumer: configure failed"; }
@@ -32,7 +38,7 @@ done
 grep -q '^cpp ok step=1 ' "$TMP/cpp.out" || fail "consumer_cpp: unexpected output"
 "$TMP/consumer/consumer_c" | grep -q '^c ok tick=3$' || fail "consumer_c: unexpected output"
 # The C example controller builds against the prefix alone, too.
-"$CMAKE" -S "$SRC/examples/c" -B "$TMP/example-c" -G Ninja -DCMAKE_MAKE_PROGRAM="$NINJA" \
+"$CMAKE" -S "$SRC/examples/c" -B "$TMP/example-c" -G Ninja "${FLAGS[@]}" -DCMAKE_MAKE_PROGRAM="$NINJA" \
   -DCMAKE_PREFIX_PATH="$PREFIX" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >"$TMP/example-c.log" \
   && "$CMAKE" --build "$TMP/example-c" >>"$TMP/example-c.log" \
   || { cat "$TMP/example-c.log"; fail "examples/c: build against the prefix failed"; }
