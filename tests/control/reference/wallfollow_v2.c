@@ -639,8 +639,13 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   if (ds == 0) return;
   ds = wf_clamp32(ds, -16383, 16383);
   wf_sincos(wf_angle_add(in->azimuth_ddeg, (int16_t)(-(daz / 2))), &e, &n);
-  s->x_q10 += ds * (((int32_t)p->half_tick_q10 * e + 8192) >> 14);
-  s->y_q10 += ds * (((int32_t)p->half_tick_q10 * n + 8192) >> 14);
+  /* Wraps like the optimised core (unsigned sums): the random sequences of
+   * the equivalence test drive the estimate far enough to wrap, and a signed
+   * overflow would be undefined. */
+  s->x_q10 = (int32_t)((uint32_t)s->x_q10 +
+                       (uint32_t)(ds * (((int32_t)p->half_tick_q10 * e + 8192) >> 14)));
+  s->y_q10 = (int32_t)((uint32_t)s->y_q10 +
+                       (uint32_t)(ds * (((int32_t)p->half_tick_q10 * n + 8192) >> 14)));
 }
 
 /* Target minus the estimated position (mm) and its squared length. */
