@@ -67,6 +67,32 @@ target_link_libraries(echorig-avr PRIVATE echorig_avr_emulator echorig_avr_optio
                       echorig::warnings)
 set(ECHORIG_AVR_EMU_AVAILABLE ON CACHE INTERNAL "")
 
+# The robot's devices on the pins (pure logic, no simavr): SRF05, compass
+# serial output, encoder pulses, PWM timing.
+add_library(echorig_avr_devices STATIC devices.cpp)
+add_library(echorig::avr_devices ALIAS echorig_avr_devices)
+target_include_directories(echorig_avr_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(echorig_avr_devices PRIVATE echorig::warnings)
+
+# The co-simulation: robot-mode firmware + World at pin level, one process.
+add_library(echorig_avr_cosim STATIC cosim.cpp)
+add_library(echorig::avr_cosim ALIAS echorig_avr_cosim)
+target_include_directories(echorig_avr_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(echorig_avr_cosim
+  PUBLIC echorig_avr echorig_avr_devices echorig::core echorig::report
+  PRIVATE echorig::bridge echorig::control_config echorig::control echorig::hil_protocol
+          echorig::warnings)
+
+# echorig-cosim: its command line and a thin main.
+add_library(echorig_avr_cosim_app STATIC cosim_app.cpp)
+target_include_directories(echorig_avr_cosim_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(echorig_avr_cosim_app
+  PUBLIC echorig_avr_devices
+  PRIVATE echorig_avr_cosim echorig::scenario echorig::report CLI11::CLI11 PkgConfig::LCM
+          echorig::warnings)
+add_executable(echorig-cosim cosim_main.cpp)
+target_link_libraries(echorig-cosim PRIVATE echorig_avr_cosim_app echorig::warnings)
+
 # ---------------------------------------------------------------- test firmwares
 # Small ATmega162 programs for the emulator's own tests and benchmarks,
 # built with avr-gcc at the echorig firmware's clock (hil/firmware).

@@ -246,6 +246,47 @@ std::string check_firmware(const std::string& path, ElfInfo* out) {
   return err;
 }
 
+namespace {
+
+// The first data object of the symbol table named `name` or `name.<suffix>`.
+std::optional<uint16_t> data_symbol_in(Elf* elf, const std::string& name) {
+  Elf_Scn* scn = nullptr;
+  while ((scn = elf_nextscn(elf, scn)) != nullptr) {
+    GElf_Shdr sh;
+    if (!gelf_getshdr(scn, &sh) || sh.sh_type != SHT_SYMTAB || sh.sh_entsize == 0) continue;
+    Elf_Data* d = elf_getdata(scn, nullptr);
+    if (!d) continue;
+    const size_t n = sh.sh_size / sh.sh_entsize;
+    for (size_t i = 0; i < n; ++i) {
+      GElf_Sym sym;
+      if (!gelf_getsym(d, static_cast<int>(i), &sym) || GELF_ST_TYPE(sym.st_info) != STT_OBJECT)
+        continue;
+      const char* s = elf_strptr(elf, sh.sh_link, sym.st_name);
+      if (!s || strncmp(s, name.c_str(), name.size()) != 0) continue;
+      if (s[name.size()] != '\0' && s[name.size()] != '.') continue;
+      // avr-gcc puts data at 0x800000 + the data-space address
+      if ((sym.st_value & 0xFF0000u) != 0x800000u) continue;
+      return static_cast<uint16_t>(sym.st_value & 0xFFFFu);
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<uint16_t> find_data_symbol(const std::string& elf_path, const std::string& name) {
+  int fd = ::open(elf_path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  std::optional<uint16_t> r;
+  Elf* elf = nullptr;
+  if (elf_version(EV_CURRENT) != EV_NONE && (elf = elf_begin(fd, ELF_C_READ, nullptr)) != nullptr &&
+      elf_kind(elf) == ELF_K_ELF)
+    r = data_symbol_in(elf, name);
+  if (elf) elf_end(elf);
+  ::close(fd);
+  return r;
+}
+
 // ------------------------------------------------------------------ Board
 
 std::unique_ptr<Board> Board::load(const Options& opt, std::string* err) {

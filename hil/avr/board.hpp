@@ -11,6 +11,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,11 @@ struct ElfInfo {
 /// the .signature section, other AVR architectures than avr5, and flash
 /// images larger than 16 KB. Returns an error message ("" = accepted).
 std::string check_firmware(const std::string& path, ElfInfo* info);
+
+/// Data-space address of the firmware variable `name` (a static one may
+/// carry a compiler suffix, "name.lto_priv.0"), from the ELF's symbol
+/// table; nullopt when there is none. For tests that read firmware RAM.
+std::optional<uint16_t> find_data_symbol(const std::string& elf_path, const std::string& name);
 
 /// Measured state of one pin (all times in emulated CPU cycles/us).
 struct PinChannel {

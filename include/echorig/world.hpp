@@ -96,6 +96,16 @@ class World {
   // Sensor values at the current tick, as the devices report them now.
   SensorFrame sense();
 
+  // Pin-level co-simulation, where the robot's own firmware decides when
+  // each sonar pings: off = step() no longer fires the scheduled groups
+  // (the readings then change only through ping_now()). On by default.
+  void set_sonar_schedule(bool on);
+  // Pings `sensors` (indices 0..5) together at the current pose and sim
+  // time, as one group (the echo model's cross-talk applies among them),
+  // and returns their readings in that order; sense() holds them too.
+  // Draws each sensor's noise from its own stream, as a scheduled ping.
+  std::vector<SonarReading> ping_now(const std::vector<int>& sensors);
+
   RobotState state() const;
 
   // Events since the last call (collisions, target reached), oldest first.

@@ -231,6 +231,8 @@ struct World::Impl : public b2ContactListener {
   std::vector<std::vector<char>> echo_meet;  // per group (mounts are rigid)
   std::vector<double> echo_ranges;
   void ping_group_echo(size_t g);
+  void ping_list_echo(const std::vector<int>& sensors);
+  bool sonar_schedule = true;
   std::array<Rng, kSonarCount> sonar_rng{};
   Rng compass_rng;
   double azimuth = 0.0;
@@ -548,6 +550,28 @@ void World::Impl::ping_group_echo(size_t g) {
   }
 }
 
+// ping_now's echo-model group: as ping_group_echo, without the per-group
+// cache (the set of sensors is the caller's).
+void World::Impl::ping_list_echo(const std::vector<int>& sensors) {
+  const double px = x(), py = y(), th = theta();
+  const Trig robot_trig = trig(th);
+  std::vector<SonarEcho::View> poses;
+  std::vector<size_t> index;
+  for (int idx : sensors) {
+    if (idx < 0 || idx >= kSonarCount || idx >= static_cast<int>(sc.sonar.mounts.size())) continue;
+    index.push_back(static_cast<size_t>(idx));
+    const SonarPose sp =
+        sonar_world_pose(sc.sonar.mounts[index.back()], px, py, th, robot_trig.c, robot_trig.s);
+    const Trig& t = trig(sp.angle);
+    poses.push_back({sp.origin, {t.c, t.s}});
+  }
+  const std::vector<char> meet = echo->beams_meet(poses);
+  std::vector<double> ranges;
+  echo->group_ranges(poses, echo_scratch, ranges, &meet);
+  for (size_t k = 0; k < poses.size(); ++k)
+    sonar[index[k]] = sonar_measure(sc.sonar, ranges[k], sonar_rng[index[k]], utime);
+}
+
 // The rays of one scan in Box2D units, with the box that holds them all.
 // Box2D asserts on a zero-length (or non-finite) ray: a sensor whose range is
 // below float resolution, or a pose far outside the world, casts nothing.
@@ -699,7 +723,7 @@ void World::step() {
   }
 
   // Sonar pings that fell due (ping k at k * ping_interval).
-  while (m.next_ping_k * m.ping_us <= m.utime) {
+  while (m.sonar_schedule && m.next_ping_k * m.ping_us <= m.utime) {
     m.ping_group(sonar_group_of_ping(m.sc.sonar, m.next_ping_k));
     ++m.next_ping_k;
   }
@@ -734,6 +758,34 @@ SensorFrame World::sense() {
   f.left_ticks = encoder_ticks(m.enc.left_angle_rad, f.ticks_per_rev);
   f.right_ticks = encoder_ticks(m.enc.right_angle_rad, f.ticks_per_rev);
   return f;
+}
+
+void World::set_sonar_schedule(bool on) {
+  Impl& m = *impl_;
+  if (on && !m.sonar_schedule) m.next_ping_k = m.utime / m.ping_us + 1;  // from now on
+  m.sonar_schedule = on;
+}
+
+std::vector<SonarReading> World::ping_now(const std::vector<int>& sensors) {
+  Impl& m = *impl_;
+  if (m.sc.sonar.model == SonarModel::Echo) {
+    m.ping_list_echo(sensors);
+  } else {
+    const double px = m.x(), py = m.y(), th = m.theta();
+    const Impl::Trig robot_trig = m.trig(th);
+    for (int idx : sensors) {
+      if (idx < 0 || idx >= kSonarCount || idx >= static_cast<int>(m.sc.sonar.mounts.size()))
+        continue;
+      const size_t i = static_cast<size_t>(idx);
+      const SonarPose sp =
+          sonar_world_pose(m.sc.sonar.mounts[i], px, py, th, robot_trig.c, robot_trig.s);
+      m.sonar[i] = sonar_measure(m.sc.sonar, m.nearest_ray_range(sp), m.sonar_rng[i], m.utime);
+    }
+  }
+  std::vector<SonarReading> out;
+  for (int idx : sensors)
+    out.push_back(idx >= 0 && idx < kSonarCount ? m.sonar[static_cast<size_t>(idx)] : SonarReading{});
+  return out;
 }
 
 RobotState World::state() const {
