@@ -533,6 +533,13 @@ uint64_t Board::uart0_cycles_per_frame() const {
   echorig_m162_uart_timing(avr_, 0, &f, nullptr);
   return f;
 }
+uint8_t Board::read_io(uint16_t addr) {
+  if (addr < 0x20u || addr > ECHORIG_M162_IOEND) return peek(addr);
+  const avr_io_addr_t a = AVR_DATA_TO_IO(addr);
+  if (avr_->io[a].r.c) return avr_->io[a].r.c(avr_, addr, avr_->io[a].r.param);
+  return avr_->data[addr];
+}
+
 uint8_t Board::peek(uint16_t addr) const {
   return addr <= ECHORIG_M162_RAMEND ? avr_->data[addr] : 0;
 }

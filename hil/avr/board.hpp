@@ -120,6 +120,10 @@ class Board {
   uint64_t uart0_cycles_per_frame() const;
   /// The data-space byte at `addr` (registers, SRAM), for tests.
   uint8_t peek(uint16_t addr) const;
+  /// An I/O register as the firmware would read it now: through the
+  /// peripheral's read hook (simavr computes e.g. TCNTn lazily), so only for
+  /// registers whose read has no side effect (not UDRn).
+  uint8_t read_io(uint16_t addr);
   avr_t* raw() { return avr_; }
 
   const std::vector<PinChannel>& pins() const { return pins_; }

@@ -126,6 +126,7 @@ void CoSim::hook_pins() {
 }
 
 uint64_t CoSim::cycle() const { return board_->cycle(); }
+uint8_t CoSim::peek(uint16_t addr) const { return board_->peek(addr); }
 
 uint64_t CoSim::uart1_cycles_per_frame() const {
   uint64_t f = 0;
@@ -138,7 +139,7 @@ std::optional<uint32_t> CoSim::firmware_ticks(int side) const {
   if (!sym) return std::nullopt;
   uint32_t v = 0;
   for (int k = 3; k >= 0; --k) v = (v << 8) | board_->peek(static_cast<uint16_t>(*sym + k));
-  if (side == 0) v += board_->peek(0x52);  // + TCNT0 (Timer0 counts T0)
+  if (side == 0) v += board_->read_io(0x52);  // + TCNT0 (Timer0 counts T0)
   return v;
 }
 
@@ -154,6 +155,7 @@ void CoSim::on_trigger(int i, bool level) {
   p.trigger_fall = now;
   p.trigger_rise = now - us_to_cycles(s.stats().last_trigger_us, f_hz_);
   pings_.push_back(p);
+  if (o_.observe) o_.observe(*this, Options::Hook::Ping, i);
   // Sensors whose triggers fall in one instruction ping as one group.
   pending_ping_ |= static_cast<uint8_t>(1u << i);
   pending_ping_cycle_ = now + 1;
@@ -174,6 +176,7 @@ void CoSim::fire_pending_pings(uint64_t now) {
       if (it->sensor != i) continue;
       it->echo = r[k].echo;
       it->echo_us = r[k].echo ? r[k].echo_us : kNoEchoPulseUs;
+      it->range_m = r[k].range_m;
       break;
     }
   }
@@ -242,6 +245,7 @@ uint64_t CoSim::dispatch(uint64_t now) {
     EncoderPulser& e = enc_[static_cast<size_t>(k)];
     for (auto x = e.next_edge(); x && x->cycle <= now; x = e.next_edge()) {
       avr_raise_irq(pin_irq(avr, enc_port[k], enc_bit[k]), x->level ? 1 : 0);
+      if (x->level) ++driven_rises_[k];
       e.pop_edge();
     }
   }
@@ -374,6 +378,7 @@ int CoSim::run_ticks(std::string* err) {
     }
     const RobotState st = world_->state();
     rec_.feed(st);
+    if (o_.publish) o_.publish(bridge::kChannelRobotState, bridge::encode(o_.run_id, st));
     if (world_->scenario().sim.stop_at_target && world_->target_reached()) {
       finish("target");
       return 0;
@@ -412,7 +417,6 @@ void CoSim::record_tick(const RobotState& st) {
 void CoSim::publish_tick(const RobotState& st) {
   if (!o_.publish) return;
   const auto& row = rec_.rows().at(world_->tick());
-  o_.publish(bridge::kChannelRobotState, bridge::encode(o_.run_id, st));
   bridge::SonarPart sp = bridge::sonar_part(world_->sense());
   o_.publish(bridge::kChannelSonar, bridge::encode(o_.run_id, sp));
   bridge::WheelCommand w;
@@ -451,6 +455,7 @@ int CoSim::run_physics_step(bool last_of_period, std::string* err) {
       c0_ + us_to_cycles(static_cast<double>(world_->utime()) + world_->scenario().sim.physics_dt * 1e6, f_hz_);
   if (world_->utime() >= next_compass_us_) {
     const double az = world_->sense().azimuth_deg;
+    if (o_.observe) o_.observe(*this, Options::Hook::Compass, 0);
     if (tx_.send(az, std::max(start, board_->cycle())))
       compass_.push_back({board_->cycle(), az, tx_.last_sentence()});
     next_compass_us_ += std::max<int64_t>(compass_period_us_, 1);
@@ -469,6 +474,7 @@ int CoSim::run_physics_step(bool last_of_period, std::string* err) {
   world_right_ = f.right_ticks;
   enc_[0].set_count(world_left_, end, dt_cycles_);
   enc_[1].set_count(world_right_, end, dt_cycles_);
+  if (o_.observe) o_.observe(*this, Options::Hook::Step, 0);
   return 0;
 }
 

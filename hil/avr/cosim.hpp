@@ -58,6 +58,12 @@ class CoSim {
     /// Called with each message of the run (channel, encoded LCM payload);
     /// empty: nothing is published.
     std::function<void(const char*, const std::string&)> publish;
+    /// Where tests look in (the chip stands at that instruction):
+    ///   Ping     a valid trigger of sensor `arg`, before its new echo
+    ///   Compass  a new compass sentence is about to be sent
+    ///   Step     a physics step is done (World stepped, command set)
+    enum class Hook { Ping, Compass, Step };
+    std::function<void(const CoSim&, Hook, int arg)> observe;
   };
 
   /// Loads the firmware (err: why not; a bad input). nullptr on failure.
@@ -79,6 +85,7 @@ class CoSim {
     uint64_t trigger_rise = 0, trigger_fall = 0;  // cycles
     bool echo = false;
     int32_t echo_us = 0;                          // the World's reading
+    double range_m = -1.0;                        // its range (-1: no echo)
   };
   struct EchoPulse {
     int sensor = 0;
@@ -108,6 +115,10 @@ class CoSim {
   const std::vector<CompassSent>& compass_sent() const { return compass_; }
   const Srf05& sonar(int i) const { return *srf_[static_cast<size_t>(i)]; }
   uint64_t encoder_pulses(int side) const { return enc_[static_cast<size_t>(side)].pulses(); }
+  /// Encoder pulses already driven on the pin (rising edges).
+  uint64_t encoder_pulses_driven(int side) const { return driven_rises_[side]; }
+  /// A byte of the chip's data space (registers, SRAM).
+  uint8_t peek(uint16_t addr) const;
   /// The World's cumulative encoder counts at the last step (left, right).
   int32_t world_ticks(int side) const { return side == 0 ? world_left_ : world_right_; }
   /// The firmware's encoder counts read from its RAM (nullopt: symbols not
@@ -186,6 +197,7 @@ class CoSim {
   std::vector<Command> commands_;
   std::vector<CompassSent> compass_;
   uint64_t echo_rise_[6] = {0, 0, 0, 0, 0, 0};
+  uint64_t driven_rises_[2] = {0, 0};
   std::optional<uint16_t> sym_enc_left_, sym_enc_right_;
 };
 

@@ -6,7 +6,8 @@
 # AVR part (ECHORIG_FIRMWARE = AUTO and avr-gcc found, or ON): the avr/
 # sub-project as an ExternalProject with the avr-gcc toolchain file, so no
 # AVR flag ever reaches the host build. Exported for other components:
-#   ECHORIG_FW_ELF, ECHORIG_FW_HEX, ECHORIG_FW_ROBOT_ELF, ECHORIG_FW_HANG_ELF
+#   ECHORIG_FW_ELF, ECHORIG_FW_HEX, ECHORIG_FW_ROBOT_ELF, ECHORIG_FW_HANG_ELF,
+#   ECHORIG_FW_ROBOT_OFFSETS
 #   (cache INTERNAL paths), ECHORIG_FW_TEST_HANG_TICK, ECHORIG_FW_F_CPU,
 #   ECHORIG_FW_AVAILABLE (ON/OFF), ECHORIG_FW_MISSING (why not) and the target
 #   echorig_fw_avr (add_dependencies on it).
@@ -50,6 +51,8 @@ set(ECHORIG_FW_F_CPU 14745600 CACHE INTERNAL "firmware clock, Hz")
 set(ECHORIG_FW_ELF ${_fw_dir}/echorig-fw.elf CACHE INTERNAL "HIL-mode firmware ELF")
 set(ECHORIG_FW_HEX ${_fw_dir}/echorig-fw.hex CACHE INTERNAL "HIL-mode firmware Intel hex")
 set(ECHORIG_FW_ROBOT_ELF ${_fw_dir}/echorig-fw-robot.elf CACHE INTERNAL "robot-mode firmware ELF")
+set(ECHORIG_FW_ROBOT_OFFSETS ${_fw_dir}/echorig-fw-robot.offsets.txt CACHE INTERNAL
+    "robot mode's fw_app_t offsets (robot_offsets.c) for the pin tests")
 set(ECHORIG_FW_HANG_ELF ${_fw_dir}/echorig-fw-test-hang.elf CACHE INTERNAL "test-hang firmware ELF")
 
 string(TOUPPER "${ECHORIG_FIRMWARE}" _fw_opt)
@@ -73,6 +76,7 @@ else()
       INSTALL_COMMAND ""
       BUILD_ALWAYS ON
       BUILD_BYPRODUCTS ${ECHORIG_FW_ELF} ${ECHORIG_FW_HEX} ${ECHORIG_FW_ROBOT_ELF}
+                       ${ECHORIG_FW_ROBOT_OFFSETS}
                        ${ECHORIG_FW_HANG_ELF}
       USES_TERMINAL_BUILD ON)
     set(ECHORIG_FW_AVAILABLE ON CACHE INTERNAL "")

@@ -24,6 +24,7 @@ const ProgramRow kPrograms[] = {
      "../controller/echorig-controller", true},
     {Program::Hil, "echorig-hil", "ECHORIG_HIL_BIN", "../../hil/adapter/echorig-hil", false},
     {Program::Avr, "echorig-avr", "ECHORIG_AVR_BIN", "../../hil/avr/echorig-avr", false},
+    {Program::Cosim, "echorig-cosim", "ECHORIG_COSIM_BIN", "../../hil/avr/echorig-cosim", true},
 };
 
 const ProgramRow& row_of(Program p) { return kPrograms[static_cast<int>(p)]; }
@@ -52,7 +53,7 @@ Located first_existing(const char* env, const std::vector<std::string>& cands, b
 }
 
 // ---------------------------------------------------------------- roles
-enum class Role { NativeController, ExternalController, Emulator, Adapter, Sim };
+enum class Role { NativeController, ExternalController, Emulator, Adapter, Sim, CoSim };
 
 std::vector<std::string> scenario_arg(const LaunchContext& c) {
   if (c.opt->scenario_path) return {*c.opt->scenario_path};
@@ -152,6 +153,20 @@ PlannedChild sim(const LaunchContext& c) {
   return k;
 }
 
+// The robot-mode firmware and the World in one process, in the sim's place:
+// it publishes what the sim would (and the commands the servos see), so the
+// run is recorded like any other. Emulated time only: no pacing flag.
+PlannedChild cosim(const LaunchContext& c) {
+  PlannedChild k;
+  auto& a = k.spec.argv;
+  a = {c.programs[static_cast<int>(Program::Cosim)], c.firmware};
+  append(a, scenario_arg(c));
+  append(a, {"--lcm-url", c.url});
+  append(a, run_id_arg(c, Program::Cosim));
+  a.push_back("--quiet");
+  return k;
+}
+
 struct RoleRow {
   Role role;
   const char* child;               // child name: messages and <child>.log
@@ -164,25 +179,29 @@ const RoleRow kRoles[] = {
     {Role::Emulator, "avr", Program::Avr, emulator},
     {Role::Adapter, "hil", Program::Hil, adapter},
     {Role::Sim, "sim", Program::Sim, sim},
+    {Role::CoSim, "sim", Program::Cosim, cosim},
 };
 
 struct KindRow {
   ControllerKind kind;
   std::vector<Role> roles;  // controller side, in start order
+  Role sim = Role::Sim;     // the child named "sim", started last
 };
 const KindRow kKinds[] = {
     {ControllerKind::Native, {Role::NativeController}},
     {ControllerKind::Hil, {Role::Adapter}},
     {ControllerKind::Firmware, {Role::Emulator, Role::Adapter}},
     {ControllerKind::External, {Role::ExternalController}},
+    {ControllerKind::FirmwareRobot, {}, Role::CoSim},
 };
 
 std::vector<Role> roles_of(ControllerKind kind) {
   std::vector<Role> roles;
+  Role sim = Role::Sim;
   for (const auto& k : kKinds) {
-    if (k.kind == kind) roles = k.roles;
+    if (k.kind == kind) roles = k.roles, sim = k.sim;
   }
-  roles.push_back(Role::Sim);
+  roles.push_back(sim);
   return roles;
 }
 
@@ -203,13 +222,15 @@ Located locate_program(Program p, const std::string& exe_dir) {
   return first_existing(r.env, cands, true);
 }
 
-Located locate_firmware(const std::string& exe_dir) {
+Located locate_firmware(const std::string& exe_dir, bool robot) {
+  const std::string elf = robot ? "echorig-fw-robot.elf" : "echorig-fw.elf";
   std::vector<std::string> cands;
   if (!exe_dir.empty()) {
-    cands = {exe_dir + "/../../hil/firmware/avr/echorig-fw.elf",
-             exe_dir + "/../share/echorig/firmware/echorig-fw.elf"};
+    cands = {exe_dir + "/../../hil/firmware/avr/" + elf,
+             exe_dir + "/../share/echorig/firmware/" + elf};
   }
-  return first_existing("ECHORIG_FIRMWARE_ELF", cands, false);
+  return first_existing(robot ? "ECHORIG_FIRMWARE_ROBOT_ELF" : "ECHORIG_FIRMWARE_ELF", cands,
+                        false);
 }
 
 std::vector<Program> programs_of(ControllerKind kind) {
@@ -234,7 +255,7 @@ std::vector<PlannedChild> plan_children(const LaunchContext& ctx) {
 std::vector<std::string> controller_side(ControllerKind kind) {
   std::vector<std::string> names;
   for (Role r : roles_of(kind)) {
-    if (r != Role::Sim) names.emplace_back(role_row(r).child);
+    if (r != Role::Sim && r != Role::CoSim) names.emplace_back(role_row(r).child);
   }
   return names;
 }

@@ -14,6 +14,7 @@ const char* controller_kind_name(ControllerKind k) {
     case ControllerKind::Hil: return "hil";
     case ControllerKind::Firmware: return "firmware";
     case ControllerKind::External: return "external";
+    case ControllerKind::FirmwareRobot: return "firmware-robot";
   }
   return "native";
 }
@@ -61,8 +62,10 @@ void add_flags(CLI::App& app, RunOptions& o, std::string& kind, std::string& sce
   app.add_option("SCENARIO", scenario, "scenario file (default: the built-in paper scenario)");
   app.add_option("--out", o.out_dir, "output directory (default: out/<scenario-name>)")
       ->type_name("DIR")->check(nonempty);
-  app.add_option("--controller", kind, "native (default) | hil | firmware | external")
-      ->type_name("KIND")->check(CLI::IsMember({"native", "hil", "firmware", "external"}));
+  app.add_option("--controller", kind,
+                 "native (default) | hil | firmware | firmware-robot | external")
+      ->type_name("KIND")
+      ->check(CLI::IsMember({"native", "hil", "firmware", "firmware-robot", "external"}));
   app.add_option("--controller-cmd", o.controller_cmd,
                  "run CMD (a /bin/sh command line) as the controller")
       ->type_name("'CMD ARGS...'")->check(nonempty);
@@ -76,8 +79,9 @@ void add_flags(CLI::App& app, RunOptions& o, std::string& kind, std::string& sce
   app.add_option("--baud", o.baud, "serial baud rate (default 115200)")
       ->type_name("N")->check(CLI::Range(300L, 4000000L));
   app.add_option("--firmware", o.firmware,
-                 "firmware image (--controller firmware; default: the one built\n"
-                 "or installed with echorig, or $ECHORIG_FIRMWARE_ELF)")
+                 "firmware image (--controller firmware / firmware-robot; default:\n"
+                 "the one built or installed with echorig, or $ECHORIG_FIRMWARE_ELF /\n"
+                 "$ECHORIG_FIRMWARE_ROBOT_ELF)")
       ->type_name("ELF")->check(nonempty);
   app.add_option("--avr-speed", o.avr_speed,
                  "emulated-clock pacing of echorig-avr (--controller firmware;\n"
@@ -99,6 +103,25 @@ void add_flags(CLI::App& app, RunOptions& o, std::string& kind, std::string& sce
   app.footer(kFooter);
 }
 
+// The flags only some controller kinds use.
+void check_kind_flags(const RunOptions& o) {
+  if (o.controller == ControllerKind::Hil && o.port.empty()) {
+    throw BadFlag{"--controller hil needs --port DEVICE (the board's serial device)"};
+  }
+  if (o.controller != ControllerKind::Hil && !o.port.empty()) {
+    throw BadFlag{"--port is only used with --controller hil"};
+  }
+  const bool fw = o.controller == ControllerKind::Firmware ||
+                  o.controller == ControllerKind::FirmwareRobot;
+  if (!fw && !o.firmware.empty()) {
+    throw BadFlag{"--firmware is only used with --controller firmware or firmware-robot"};
+  }
+  if (o.controller != ControllerKind::Firmware && !o.avr_speed.empty()) {
+    throw BadFlag{"--avr-speed is only used with --controller firmware (firmware-robot runs "
+                  "on emulated time only)"};
+  }
+}
+
 // Combinations CLI11 cannot express.
 void check_combinations(RunOptions& o, const std::string& kind) {
   if (!o.controller_cmd.empty()) {
@@ -113,16 +136,10 @@ void check_combinations(RunOptions& o, const std::string& kind) {
     o.controller = ControllerKind::Hil;
   } else if (kind == "firmware") {
     o.controller = ControllerKind::Firmware;
+  } else if (kind == "firmware-robot") {
+    o.controller = ControllerKind::FirmwareRobot;
   }
-  if (o.controller == ControllerKind::Hil && o.port.empty()) {
-    throw BadFlag{"--controller hil needs --port DEVICE (the board's serial device)"};
-  }
-  if (o.controller != ControllerKind::Hil && !o.port.empty()) {
-    throw BadFlag{"--port is only used with --controller hil"};
-  }
-  if (o.controller != ControllerKind::Firmware && (!o.firmware.empty() || !o.avr_speed.empty())) {
-    throw BadFlag{"--firmware and --avr-speed are only used with --controller firmware"};
-  }
+  check_kind_flags(o);
 }
 
 const char* const kDescription =

@@ -219,10 +219,11 @@ int Runner::resolve() {
     }
     ctx_.programs[static_cast<int>(p)] = found.path;
   }
-  if (opt_.controller == ControllerKind::Firmware) {
+  const bool robot = opt_.controller == ControllerKind::FirmwareRobot;
+  if (opt_.controller == ControllerKind::Firmware || robot) {
     ctx_.firmware = opt_.firmware;
     if (ctx_.firmware.empty()) {
-      const auto found = echorig::run::locate_firmware(self);
+      const auto found = echorig::run::locate_firmware(self, robot);
       ctx_.firmware = found.path;
       if (found.path.empty()) {
         std::cerr << "echorig: --firmware: no firmware ELF (tried " << found.tried
@@ -413,7 +414,8 @@ bool Runner::not_stalled(Clock::time_point last_msg, Clock::time_point last_cmd)
   }
   if (secs_since(last_cmd) > stall_s) {
     end_progress_line();
-    const std::string who = echorig::run::controller_side(opt_.controller).back();
+    const auto side = echorig::run::controller_side(opt_.controller);
+    const std::string who = side.empty() ? std::string("sim") : side.back();
     std::cerr << "echorig: no WHEEL_CMD from the controller for " << stall_s
               << " s (the sim keeps timing out); stopping. Last lines of " << log_of(who)
               << ":\n"

@@ -76,3 +76,22 @@ fw_variant(echorig-fw)
 # (about 2.7 KB): that build refuses goal = point (wf_params_check).
 fw_variant(echorig-fw-robot DEFS ECHORIG_FW_ROBOT=1 WF_POINT_GOAL=0)
 fw_variant(echorig-fw-test-hang DEFS ECHORIG_FW_TEST_HANG=${ECHORIG_FW_TEST_HANG_TICK})
+
+# Robot mode's RAM layout for the emulator's pin tests (robot_offsets.c).
+set(_off_s ${CMAKE_CURRENT_BINARY_DIR}/robot_offsets.s)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/echorig-fw-robot.offsets.txt
+  COMMAND ${CMAKE_C_COMPILER} -mmcu=atmega162 -std=c99 -Os -S -DF_CPU=14745600UL
+          -DECHORIG_FW_ROBOT=1 -DWF_POINT_GOAL=0
+          -I${FW_DIR}/include -I${ECHORIG_SOURCE_DIR}/include
+          -I${ECHORIG_SOURCE_DIR}/hil/protocol/include
+          -o ${_off_s} ${CMAKE_CURRENT_SOURCE_DIR}/robot_offsets.c
+  COMMAND ${CMAKE_COMMAND} -DASM=${_off_s}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/echorig-fw-robot.offsets.txt
+          -P ${FW_DIR}/cmake/fw_offsets.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/robot_offsets.c ${FW_DIR}/cmake/fw_offsets.cmake
+          ${FW_DIR}/include/echorig/fw/fw_app.h
+  COMMENT "robot-mode RAM offsets for the pin tests"
+  VERBATIM)
+add_custom_target(echorig-fw-robot-offsets ALL
+  DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/echorig-fw-robot.offsets.txt)

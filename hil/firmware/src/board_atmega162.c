@@ -60,22 +60,32 @@ static volatile uint32_t t3_base_us; /* us at the last compare interrupt */
 
 ISR(TIMER3_COMPA_vect) { t3_base_us += FW_TB_PERIOD_US; }
 
-/* Interrupts must be off. */
-static uint32_t micros_locked(void) {
-  uint16_t t = TCNT3;
-  uint32_t base = t3_base_us;
-  if ((ETIFR & (1 << OCF3A)) && t < (FW_TB_PERIOD_TICKS / 2u))
-    base += FW_TB_PERIOD_US; /* wrapped, interrupt not yet serviced */
-  return base + fw_tb_ticks_to_us(t);
+/* The time base's raw state, read with interrupts off: a handful of
+ * cycles. The conversion to us (a multiply and long shifts, some 300
+ * cycles) is done afterwards with interrupts on, so no interrupt -- above
+ * all the echo pin-change one, whose latency is the echo timing's error --
+ * waits for it. */
+typedef struct {
+  uint32_t base; /* us at the last compare interrupt (wrap included) */
+  uint16_t t;    /* TCNT3 */
+} tb_raw_t;
+
+static inline __attribute__((always_inline)) void tb_read_locked(tb_raw_t *r) {
+  r->t = TCNT3;
+  r->base = t3_base_us;
+  if ((ETIFR & (1 << OCF3A)) && r->t < (FW_TB_PERIOD_TICKS / 2u))
+    r->base += FW_TB_PERIOD_US; /* wrapped, interrupt not yet serviced */
 }
+
+static uint32_t tb_us(const tb_raw_t *r) { return r->base + fw_tb_ticks_to_us(r->t); }
 
 uint32_t board_micros(void) {
   uint8_t sreg = SREG;
-  uint32_t us;
+  tb_raw_t r;
   cli();
-  us = micros_locked();
+  tb_read_locked(&r);
   SREG = sreg;
-  return us;
+  return tb_us(&r);
 }
 
 /* ------------------------------------------------------------ host link */
@@ -212,16 +222,18 @@ void board_encoders_read(int32_t *left, int32_t *right) {
 #if ECHORIG_FW_ROBOT
 #define EDGE_SIZE 8u
 static volatile uint8_t edge_lv[EDGE_SIZE];
-static volatile uint32_t edge_t[EDGE_SIZE];
+static volatile tb_raw_t edge_t[EDGE_SIZE]; /* converted by the poll */
 static volatile uint8_t edge_head, edge_tail;
 
 ISR(PCINT0_vect) {
   uint8_t next = (uint8_t)((edge_head + 1u) & (EDGE_SIZE - 1u));
   uint8_t lv = (uint8_t)(PINA & 0x3Fu);
-  uint32_t t = micros_locked();
+  tb_raw_t r;
+  tb_read_locked(&r);
   if (next == edge_tail) return; /* full: the ping times out */
   edge_lv[edge_head] = lv;
-  edge_t[edge_head] = t;
+  edge_t[edge_head].base = r.base;
+  edge_t[edge_head].t = r.t;
   edge_head = next;
 }
 
@@ -237,14 +249,17 @@ uint32_t board_sonar_trigger(uint8_t mask) {
 
 uint8_t board_sonar_poll_edge(uint8_t *levels, uint32_t *t_us) {
   uint8_t ok = 0;
+  tb_raw_t r;
   cli();
   if (edge_tail != edge_head) {
     *levels = edge_lv[edge_tail];
-    *t_us = edge_t[edge_tail];
+    r.base = edge_t[edge_tail].base;
+    r.t = edge_t[edge_tail].t;
     edge_tail = (uint8_t)((edge_tail + 1u) & (EDGE_SIZE - 1u));
     ok = 1;
   }
   sei();
+  if (ok) *t_us = tb_us(&r);
   return ok;
 }
 

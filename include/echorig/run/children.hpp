@@ -24,7 +24,7 @@
 
 namespace echorig::run {
 
-enum class Program { Sim, Controller, Hil, Avr };
+enum class Program { Sim, Controller, Hil, Avr, Cosim };
 
 // A program's file name ("echorig-sim", ...).
 const char* program_name(Program p);
@@ -38,8 +38,9 @@ struct Located {
 };
 // `exe_dir`: the directory of the running echorig (self_exe_dir()).
 Located locate_program(Program p, const std::string& exe_dir);
-// The firmware ELF of --controller firmware when no --firmware is given.
-Located locate_firmware(const std::string& exe_dir);
+// The firmware ELF of --controller firmware (robot: firmware-robot's
+// robot-mode ELF) when no --firmware is given.
+Located locate_firmware(const std::string& exe_dir, bool robot = false);
 
 // What `echorig run` waits for after starting a child, before the next.
 enum class Ready {
@@ -56,7 +57,7 @@ struct LaunchContext {
   std::string url;                  // the run's LCM URL
   std::optional<int64_t> run_id;    // passed on only when the sim takes it
   std::string out_dir;
-  std::string programs[4];          // resolved paths, indexed by Program
+  std::string programs[5];          // resolved paths, indexed by Program
   std::string firmware;             // ELF (Firmware only)
 };
 

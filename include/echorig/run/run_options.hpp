@@ -17,9 +17,11 @@ enum class ControllerKind {
   Hil,       ///< echorig-hil with a real board on --port
   Firmware,  ///< echorig-avr (the emulated board) + echorig-hil on its pty
   External,  ///< any program (--controller-cmd), run by /bin/sh -c
+  FirmwareRobot,  ///< echorig-cosim: the robot-mode firmware and the World in one
+                  ///< process, at pin level (it takes the sim's place)
 };
 
-/// "native", "hil", "firmware", "external" (summary.json, messages).
+/// "native", "hil", "firmware", "external", "firmware-robot" (summary.json, messages).
 const char* controller_kind_name(ControllerKind k);
 
 /// Everything `echorig run` takes from its command line (validated values).
@@ -31,7 +33,7 @@ struct RunOptions {
   std::string lcm_url;             ///< --lcm-url; "" = a private URL picked per run
   std::string port;                ///< --port: serial device (controller hil only)
   long baud = 115200;              ///< --baud, 300..4000000 baud
-  std::string firmware;            ///< --firmware ELF path ("" = the default one)
+  std::string firmware;            ///< --firmware ELF path ("" = the default one of the kind)
   std::string mode;                ///< --mode lockstep|realtime ("" = the scenario's)
   std::string avr_speed;           ///< --avr-speed for echorig-avr --speed ("" = its default)
   double stall_timeout_s = 10.0;   ///< --stall-timeout, s of wall time: no WHEEL_CMD / no message

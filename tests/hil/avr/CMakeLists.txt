@@ -59,3 +59,54 @@ endif()
 if(_fw_elf AND TARGET echorig_fw_avr)
   add_dependencies(test_avr_emulator echorig_fw_avr)
 endif()
+
+# The robot's virtual devices, in-process (no simavr needed by the logic).
+echorig_add_gtest(test_avr_devices
+  SOURCES test_avr_devices.cpp
+  LIBS echorig::avr_devices echorig_fw_portable
+  LABELS unit)
+
+# Robot mode closed-loop at pin level (co-simulation): one paper run with
+# every pin check, the closed-loop result and determinism; then the same
+# through `echorig run --controller firmware-robot`.
+if(DEFINED ECHORIG_FW_ROBOT_ELF AND ECHORIG_FW_AVAILABLE)
+  set(_fw_robot_elf "${ECHORIG_FW_ROBOT_ELF}")
+  set(_fw_robot_offsets "${ECHORIG_FW_ROBOT_OFFSETS}")
+else()
+  set(_fw_robot_elf "/nonexistent/echorig-fw-robot.elf")
+  set(_fw_robot_offsets "/nonexistent/echorig-fw-robot.offsets.txt")
+endif()
+echorig_add_gtest(test_avr_cosim
+  SOURCES test_avr_cosim.cpp
+  LIBS echorig::avr_cosim echorig::sweep echorig::report
+  LABELS hil
+  TIMEOUT 600)
+target_include_directories(test_avr_cosim PRIVATE ${ECHORIG_SOURCE_DIR}/tests/hil)
+target_compile_definitions(test_avr_cosim PRIVATE
+  ECHORIG_FW_ROBOT_ELF="${_fw_robot_elf}"
+  ECHORIG_FW_ROBOT_OFFSETS="${_fw_robot_offsets}")
+if(TARGET echorig_fw_avr)
+  add_dependencies(test_avr_cosim echorig_fw_avr)
+endif()
+
+# echorig-cosim as a program and under `echorig run --controller firmware-robot`.
+find_package(nlohmann_json QUIET)
+find_package(Threads QUIET)
+if(TARGET echorig AND TARGET echorig::run_supervisor AND TARGET nlohmann_json::nlohmann_json)
+  echorig_add_gtest(test_avr_cosim_run
+    SOURCES test_avr_cosim_run.cpp
+    LIBS echorig::run_supervisor nlohmann_json::nlohmann_json Threads::Threads
+    LABELS hil
+    TIMEOUT 400)
+  target_include_directories(test_avr_cosim_run PRIVATE ${ECHORIG_SOURCE_DIR}/tests/hil
+                             ${ECHORIG_SOURCE_DIR}/tests/run)
+  target_compile_definitions(test_avr_cosim_run PRIVATE
+    ECHORIG_BIN="$<TARGET_FILE:echorig>"
+    ECHORIG_COSIM_BIN="$<TARGET_FILE:echorig-cosim>"
+    ECHORIG_SCENARIO_DIR="${ECHORIG_SOURCE_DIR}/scenarios"
+    ECHORIG_FW_ROBOT_ELF="${_fw_robot_elf}")
+  add_dependencies(test_avr_cosim_run echorig echorig-cosim)
+  if(TARGET echorig_fw_avr)
+    add_dependencies(test_avr_cosim_run echorig_fw_avr)
+  endif()
+endif()

@@ -1,0 +1,293 @@
+// The robot's own firmware (robot mode) in the emulated ATmega162, closed-loop
+// against the World at pin level (hil/avr/cosim.hpp), on the paper scenario.
+// One run serves every pin check (each ctest entry is its own process, and
+// a run costs tens of seconds of CPU); what the firmware made of its pins is
+// read back from its RAM at the instant that matters.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "board.hpp"
+#include "cosim.hpp"
+#include "echorig/report/report.hpp"
+#include "echorig/sweep/run_case.hpp"
+#include "hil_skip.hpp"
+
+namespace {
+
+using echorig::avr::CoSim;
+using Hook = CoSim::Options::Hook;
+
+// fw_app_t offsets as avr-gcc lays the struct out (robot_offsets.c).
+std::map<std::string, unsigned> read_offsets() {
+  std::map<std::string, unsigned> m;
+  std::ifstream f(ECHORIG_FW_ROBOT_OFFSETS);
+  std::string name;
+  unsigned v = 0;
+  while (f >> name >> v) m[name] = v;
+  return m;
+}
+
+bool have_firmware() {
+  std::ifstream f(ECHORIG_FW_ROBOT_ELF);
+  return f.good() && !read_offsets().empty();
+}
+
+// What the firmware believed at each hook, next to what the World said.
+struct Observed {
+  uint16_t app = 0;
+  std::map<std::string, unsigned> off;
+  // per ping: the World's previous reading of that sensor, the firmware's
+  struct Echo {
+    int sensor;
+    bool echo;
+    int32_t world_us;
+    uint16_t fw_us;
+  };
+  std::vector<Echo> echoes;
+  std::vector<int> last_ping_index = std::vector<int>(6, -1);
+  // per compass sentence: the previous one's azimuth, the firmware's
+  struct Heading {
+    double world_deg;
+    uint16_t fw_ddeg;
+  };
+  std::vector<Heading> headings;
+  uint16_t compass_good = 0, compass_errors = 0;
+  int encoder_mismatch = 0, encoder_checks = 0;
+  int64_t world_variation[2] = {0, 0};
+  int32_t world_prev[2] = {0, 0};
+  bool have_prev = false;
+
+  uint16_t u16(const CoSim& c, unsigned at) const {
+    return static_cast<uint16_t>(c.peek(static_cast<uint16_t>(app + at)) |
+                                 (c.peek(static_cast<uint16_t>(app + at + 1)) << 8));
+  }
+  void hook(const CoSim& c, Hook h, int arg);
+};
+
+void Observed::hook(const CoSim& c, Hook h, int arg) {
+  if (h == Hook::Ping) {
+    const int prev = last_ping_index[static_cast<size_t>(arg)];
+    if (prev >= 0) {
+      const CoSim::Ping& p = c.pings()[static_cast<size_t>(prev)];
+      echoes.push_back({arg, p.echo, p.echo_us,
+                        u16(c, off.at("sonar_echo_us") + 2u * static_cast<unsigned>(arg))});
+    }
+    last_ping_index[static_cast<size_t>(arg)] = static_cast<int>(c.pings().size()) - 1;
+  } else if (h == Hook::Compass) {
+    if (!c.compass_sent().empty())
+      headings.push_back({c.compass_sent().back().azimuth_deg, u16(c, off.at("compass_azimuth_ddeg"))});
+    compass_good = u16(c, off.at("compass_good"));
+    compass_errors = u16(c, off.at("compass_errors"));
+  } else {
+    for (int s = 0; s < 2; ++s) {
+      const auto fw = c.firmware_ticks(s);
+      ++encoder_checks;
+      if (!fw || *fw != c.encoder_pulses_driven(s)) ++encoder_mismatch;
+      if (have_prev) world_variation[s] += std::llabs(c.world_ticks(s) - world_prev[s]);
+      world_prev[s] = c.world_ticks(s);
+    }
+    have_prev = true;
+  }
+}
+
+std::unique_ptr<CoSim> make(Observed* obs, const echorig::Scenario& sc) {
+  CoSim::Options o;
+  o.elf = ECHORIG_FW_ROBOT_ELF;
+  o.scenario = sc;
+  o.quiet = true;
+  if (obs) o.observe = [obs](const CoSim& c, Hook h, int a) { obs->hook(c, h, a); };
+  std::string err;
+  auto cs = CoSim::create(o, &err);
+  EXPECT_TRUE(cs) << err;
+  return cs;
+}
+
+std::string csv_of(const CoSim& c) {
+  std::ostringstream os;
+  echorig::report::write_trajectory_csv(os, c.recorder().rows());
+  return os.str();
+}
+
+void check_triggers(const CoSim& c) {
+  for (int i = 0; i < 6; ++i) {
+    const auto& st = c.sonar(i).stats();
+    EXPECT_GT(st.pings, 1000u) << "U" << i + 1;
+    EXPECT_EQ(st.short_triggers, 0u) << "U" << i + 1;
+    EXPECT_EQ(st.ignored_busy, 0u) << "U" << i + 1;
+    EXPECT_GE(st.min_trigger_us, 10.0) << "U" << i + 1;  // SRF05: >= 10 us
+    EXPECT_GE(st.min_period_us, 50000.0 - 1.0) << "U" << i + 1;  // SRF05: >= 50 ms
+  }
+}
+
+// The echo line as the pin showed it: after echo_delay_us, the World's
+// reading wide (range x us_per_cm), or the no-echo pulse.
+void check_echo_pins(const CoSim& c, double us_per_cm) {
+  std::vector<std::vector<CoSim::EchoPulse>> by(6);
+  for (const auto& e : c.echo_pulses()) by[static_cast<size_t>(e.sensor)].push_back(e);
+  std::vector<size_t> k(6, 0);
+  int checked = 0;
+  for (const auto& p : c.pings()) {
+    auto& list = by[static_cast<size_t>(p.sensor)];
+    size_t& j = k[static_cast<size_t>(p.sensor)];
+    if (j >= list.size()) continue;  // the run ended during this echo
+    const auto& e = list[j++];
+    const double delay = echorig::avr::cycles_to_us(e.rise - p.trigger_fall, c.frequency());
+    const double width = echorig::avr::cycles_to_us(e.fall - e.rise, c.frequency());
+    EXPECT_NEAR(delay, 700.0, 1.0);
+    const double want = p.echo ? p.range_m * 100.0 * us_per_cm : 30000.0;
+    ASSERT_NEAR(width, want, 1.0) << "U" << p.sensor + 1 << " ping at cycle " << p.trigger_fall;
+    ++checked;
+  }
+  EXPECT_GT(checked, 6000);
+}
+
+// What the firmware measured (its fw_sonar echo_us): the World's width to
+// within the echo pin-change interrupt's latency. An edge that comes while
+// the PCINT handler (about 5 us) or a short interrupts-off section runs is
+// timestamped when the handler gets to it, so up to a few us late; the pins
+// themselves are exact (check_echo_pins).
+void check_firmware_echoes(const Observed& o) {
+  int echo = 0, off_by_more = 0, worst = 0;
+  for (const auto& e : o.echoes) {
+    if (!e.echo) {
+      EXPECT_EQ(e.fw_us, 0xFFFFu) << "U" << e.sensor + 1;
+      continue;
+    }
+    ++echo;
+    const int d = std::abs(static_cast<int>(e.fw_us) - e.world_us);
+    worst = std::max(worst, d);
+    if (d > 1) ++off_by_more;
+    if (d > 1 && std::getenv("COSIM_DEBUG"))
+      std::printf("U%d world %d fw %u\n", e.sensor + 1, e.world_us, e.fw_us);
+  }
+  std::printf("firmware echo widths: %d echoes, %d off by more than 1 us, worst %d us\n", echo,
+              off_by_more, worst);
+  EXPECT_GT(echo, 2000);
+  EXPECT_LE(worst, 8) << "the interrupt latency bound";
+  EXPECT_LE(off_by_more * 10, echo) << "more than 10 % off by more than 1 us";
+}
+
+void check_compass(const CoSim& c, const Observed& o) {
+  EXPECT_EQ(c.uart1_cycles_per_frame(), c.frame_cycles_compass());  // 9600 8N1 both sides
+  ASSERT_GT(o.headings.size(), 700u);
+  for (const auto& h : o.headings) {
+    const long want = std::lround(h.world_deg * 10.0) % 3600;  // 0.1 degree
+    ASSERT_EQ(h.fw_ddeg, want) << "World " << h.world_deg << " deg";
+  }
+  EXPECT_EQ(o.compass_errors, 0);
+  EXPECT_EQ(o.compass_good, o.headings.size());  // every sentence but the newest parsed
+}
+
+void check_encoders(const CoSim& c, const Observed& o) {
+  EXPECT_EQ(o.encoder_mismatch, 0) << "of " << o.encoder_checks;
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_GT(c.encoder_pulses(s), 300u) << "side " << s;
+    EXPECT_EQ(static_cast<int64_t>(c.encoder_pulses(s)), o.world_variation[s]) << "side " << s;
+    EXPECT_LE(c.encoder_pulses(s) - c.encoder_pulses_driven(s), 10u);  // the last step's
+  }
+}
+
+// Every pulse timed on OC1A/OC1B between two COMMANDs (after the new OCR is
+// in effect) is what that COMMAND says the firmware set.
+void check_pwm(const CoSim& c) {
+  const auto& cmds = c.commands();
+  const uint64_t ms = static_cast<uint64_t>(c.frequency() / 1000.0);
+  size_t j = 0;
+  int checked = 0;
+  for (size_t i = 0; i + 1 < cmds.size(); ++i) {
+    const uint64_t from = cmds[i].cycle + 25 * ms, to = cmds[i + 1].cycle - 10 * ms;
+    while (j < c.pwm().size() && c.pwm()[j].cycle < from) ++j;
+    for (size_t k = j; k < c.pwm().size() && c.pwm()[k].cycle < to; ++k) {
+      const auto& p = c.pwm()[k];
+      const double want = p.channel == 0 ? cmds[i].left_us : cmds[i].right_us;
+      ASSERT_NEAR(p.high_us, want, 0.5) << "command " << i;
+      EXPECT_NEAR(p.period_us, 20000.0, 0.5);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 3000);
+}
+
+void check_closed_loop(const CoSim& c) {
+  const auto s = c.summary();
+  EXPECT_EQ(s.controller, "firmware-robot");
+  EXPECT_TRUE(s.success) << (s.failures.empty() ? "" : s.failures.front());
+  EXPECT_EQ(s.collisions, 0);
+  ASSERT_GT(s.wall_distance.samples, 100);
+  EXPECT_NEAR(s.wall_distance.mean, 0.10, 0.02);
+  EXPECT_GE(s.wall_distance.min, 0.04);
+  std::printf("robot mode: %s, wall distance mean %.4f min %.4f max %.4f m, %d Step-3 ticks\n",
+              s.finish_reason.c_str(), s.wall_distance.mean, s.wall_distance.min,
+              s.wall_distance.max, s.wall_distance.samples);
+}
+
+// How far the pin-level run is from the native one (reported, not a target).
+void report_native_difference(const CoSim& c, const echorig::Scenario& sc) {
+  const auto native = echorig::sweep::run_case(sc, true);
+  double worst = 0.0;
+  int64_t at = -1;
+  for (const auto& [tick, r] : c.recorder().rows()) {
+    auto it = native.rows.find(tick);
+    if (it == native.rows.end() || !r.has_state || !it->second.has_state) continue;
+    const double d = std::hypot(r.x - it->second.x, r.y - it->second.y);
+    if (d > worst) worst = d, at = tick;
+  }
+  std::printf("max position difference to native: %.4f m at tick %lld (native %lld ticks)\n",
+              worst, static_cast<long long>(at), static_cast<long long>(native.summary.ticks));
+  EXPECT_TRUE(native.summary.success);
+}
+
+TEST(AvrCoSim, RobotModeOnThePaperScenarioPinByPin) {
+  if (!have_firmware()) ECHORIG_HIL_SKIP("robot-mode firmware not built (" ECHORIG_FW_ROBOT_ELF ")");
+  const echorig::Scenario sc = echorig::default_scenario();
+  Observed obs;
+  obs.off = read_offsets();
+  const auto app = echorig::avr::find_data_symbol(ECHORIG_FW_ROBOT_ELF, "app");
+  ASSERT_TRUE(app);
+  obs.app = *app;
+  auto cs = make(&obs, sc);
+  ASSERT_TRUE(cs);
+  std::string err;
+  ASSERT_EQ(cs->run(&err), 0) << err;
+  check_triggers(*cs);
+  check_echo_pins(*cs, sc.sonar.us_per_cm);
+  check_firmware_echoes(obs);
+  check_compass(*cs, obs);
+  check_encoders(*cs, obs);
+  check_pwm(*cs);
+  check_closed_loop(*cs);
+  report_native_difference(*cs, sc);
+  // Deterministic: the same run again gives the same bytes.
+  auto again = make(nullptr, sc);
+  ASSERT_TRUE(again);
+  ASSERT_EQ(again->run(&err), 0) << err;
+  EXPECT_EQ(csv_of(*cs), csv_of(*again));
+}
+
+}  // namespace
+
+namespace {
+
+// Robot mode is built without the point goal: the firmware refuses such
+// parameters, and the co-simulation says so instead of running.
+TEST(AvrCoSim, ParametersTheFirmwareRefusesEndTheRunAsBadInput) {
+  if (!have_firmware()) ECHORIG_HIL_SKIP("robot-mode firmware not built (" ECHORIG_FW_ROBOT_ELF ")");
+  echorig::Scenario sc = echorig::default_scenario();
+  sc.controller.goal = echorig::Goal::Point;
+  auto cs = make(nullptr, sc);
+  ASSERT_TRUE(cs);
+  std::string err;
+  EXPECT_EQ(cs->run(&err), 2);
+  EXPECT_NE(err.find("refused"), std::string::npos) << err;
+  EXPECT_TRUE(cs->recorder().rows().empty());
+}
+
+}  // namespace
