@@ -151,9 +151,10 @@ void check_echo_pins(const CoSim& c, double us_per_cm) {
 
 // What the firmware measured (its fw_sonar echo_us): the World's width to
 // within the echo pin-change interrupt's latency. An edge that comes while
-// the PCINT handler (about 5 us) or a short interrupts-off section runs is
-// timestamped when the handler gets to it, so up to a few us late; the pins
-// themselves are exact (check_echo_pins).
+// another handler runs (the pin-change one itself, about 5 us; USART0/1,
+// the 5 ms time base, INT0) or a short interrupts-off section is
+// timestamped when the handler gets to it: a few us late, more when
+// handlers queue up; the pins themselves are exact (check_echo_pins).
 void check_firmware_echoes(const Observed& o) {
   int echo = 0, off_by_more = 0, worst = 0;
   for (const auto& e : o.echoes) {
@@ -171,7 +172,7 @@ void check_firmware_echoes(const Observed& o) {
   std::printf("firmware echo widths: %d echoes, %d off by more than 1 us, worst %d us\n", echo,
               off_by_more, worst);
   EXPECT_GT(echo, 2000);
-  EXPECT_LE(worst, 8) << "the interrupt latency bound";
+  EXPECT_LE(worst, 15) << "the interrupt latency bound (the handlers back to back)";
   EXPECT_LE(off_by_more * 10, echo) << "more than 10 % off by more than 1 us";
 }
 
