@@ -78,13 +78,14 @@ else()
 endif()
 echorig_add_gtest(test_avr_cosim
   SOURCES test_avr_cosim.cpp
-  LIBS echorig::avr_cosim echorig::sweep echorig::report
+  LIBS echorig::avr_cosim echorig::sweep echorig::report echorig::scenario
   LABELS hil
   TIMEOUT 600)
 target_include_directories(test_avr_cosim PRIVATE ${ECHORIG_SOURCE_DIR}/tests/hil)
 target_compile_definitions(test_avr_cosim PRIVATE
   ECHORIG_FW_ROBOT_ELF="${_fw_robot_elf}"
-  ECHORIG_FW_ROBOT_OFFSETS="${_fw_robot_offsets}")
+  ECHORIG_FW_ROBOT_OFFSETS="${_fw_robot_offsets}"
+  ECHORIG_SCENARIO_DIR="${ECHORIG_SOURCE_DIR}/scenarios")
 if(TARGET echorig_fw_avr)
   add_dependencies(test_avr_cosim echorig_fw_avr)
 endif()

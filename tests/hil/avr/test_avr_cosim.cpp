@@ -17,6 +17,7 @@
 #include "board.hpp"
 #include "cosim.hpp"
 #include "echorig/report/report.hpp"
+#include "echorig/scenario_io.hpp"
 #include "echorig/sweep/run_case.hpp"
 #include "hil_skip.hpp"
 
@@ -290,5 +291,25 @@ TEST(AvrCoSim, ParametersTheFirmwareRefusesEndTheRunAsBadInput) {
   EXPECT_NE(err.find("refused"), std::string::npos) << err;
   EXPECT_TRUE(cs->recorder().rows().empty());
 }
+
+}  // namespace
+
+namespace {
+
+// The scenes beyond the paper, closed-loop in robot mode: the same result
+// the controller has natively (success, no collision, the wall band).
+void scene(const std::string& name) {
+  if (!have_firmware()) ECHORIG_HIL_SKIP("robot-mode firmware not built (" ECHORIG_FW_ROBOT_ELF ")");
+  const echorig::Scenario sc =
+      echorig::load_scenario_file(std::string(ECHORIG_SCENARIO_DIR) + "/" + name + ".yaml");
+  auto cs = make(nullptr, sc);
+  ASSERT_TRUE(cs);
+  std::string err;
+  ASSERT_EQ(cs->run(&err), 0) << err;
+  check_closed_loop(*cs);
+}
+
+TEST(AvrCoSim, RobotModeInTheRoom) { scene("room-hexagon"); }
+TEST(AvrCoSim, RobotModePastTwoObstacles) { scene("two-obstacles"); }
 
 }  // namespace
