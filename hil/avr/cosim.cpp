@@ -128,6 +128,15 @@ void CoSim::hook_pins() {
 uint64_t CoSim::cycle() const { return board_->cycle(); }
 uint8_t CoSim::peek(uint16_t addr) const { return board_->peek(addr); }
 
+// simavr's UART takes any byte whatever its baud rate; a real receiver at
+// another rate reads garbage. Within the ATmega162 datasheet's recommended
+// receiver error for 8N1 (2 %) the byte is received, else it is lost.
+bool CoSim::uart1_matches_compass() const {
+  const double fw = static_cast<double>(uart1_cycles_per_frame());
+  const double dev = static_cast<double>(tx_.frame_cycles());
+  return fw > 0.0 && std::fabs(fw - dev) <= 0.02 * dev;
+}
+
 uint64_t CoSim::uart1_cycles_per_frame() const {
   uint64_t f = 0;
   echorig_m162_uart_timing(board_->raw(), 1, &f, nullptr);
@@ -251,7 +260,10 @@ uint64_t CoSim::dispatch(uint64_t now) {
   }
   avr_irq_t* u1 = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('1'), UART_IRQ_INPUT);
   for (auto b = tx_.next_byte(); b && b->cycle <= now; b = tx_.next_byte()) {
-    avr_raise_irq(u1, b->value);
+    if (uart1_matches_compass())
+      avr_raise_irq(u1, b->value);
+    else
+      ++compass_garbled_;
     tx_.pop_byte();
   }
   in_dispatch_ = false;

@@ -127,6 +127,8 @@ class CoSim {
   /// USART1's frame time as the firmware configured it, in cycles.
   uint64_t uart1_cycles_per_frame() const;
   uint64_t frame_cycles_compass() const { return tx_.frame_cycles(); }
+  /// Compass bytes lost because USART1 runs at another baud rate.
+  uint64_t compass_bytes_garbled() const { return compass_garbled_; }
   double frequency() const { return f_hz_; }
   uint64_t cycle() const;
   /// Cycle at which the World's time 0 began.
@@ -156,6 +158,7 @@ class CoSim {
   void on_echo_pin(int i, bool level);
   void on_pwm(int ch, bool level);
   void fire_pending_pings(uint64_t now);
+  bool uart1_matches_compass() const;
 
   Options o_;
   std::unique_ptr<Board> board_;
@@ -198,6 +201,7 @@ class CoSim {
   std::vector<CompassSent> compass_;
   uint64_t echo_rise_[6] = {0, 0, 0, 0, 0, 0};
   uint64_t driven_rises_[2] = {0, 0};
+  uint64_t compass_garbled_ = 0;
   std::optional<uint16_t> sym_enc_left_, sym_enc_right_;
 };
 

@@ -179,6 +179,7 @@ void check_firmware_echoes(const Observed& o) {
 
 void check_compass(const CoSim& c, const Observed& o) {
   EXPECT_EQ(c.uart1_cycles_per_frame(), c.frame_cycles_compass());  // 9600 8N1 both sides
+  EXPECT_EQ(c.compass_bytes_garbled(), 0u);
   ASSERT_GT(o.headings.size(), 700u);
   for (const auto& h : o.headings) {
     const long want = std::lround(h.world_deg * 10.0) % 3600;  // 0.1 degree
@@ -311,5 +312,31 @@ void scene(const std::string& name) {
 
 TEST(AvrCoSim, RobotModeInTheRoom) { scene("room-hexagon"); }
 TEST(AvrCoSim, RobotModePastTwoObstacles) { scene("two-obstacles"); }
+
+}  // namespace
+
+namespace {
+
+// A compass at another baud rate than USART1's is not heard: the firmware
+// never gets a heading and keeps the robot stopped.
+TEST(AvrCoSim, ACompassAtAnotherBaudRateIsNotHeard) {
+  if (!have_firmware()) ECHORIG_HIL_SKIP("robot-mode firmware not built (" ECHORIG_FW_ROBOT_ELF ")");
+  echorig::Scenario sc = echorig::default_scenario();
+  sc.sim.duration = 3.0;
+  CoSim::Options o;
+  o.elf = ECHORIG_FW_ROBOT_ELF;
+  o.scenario = sc;
+  o.quiet = true;
+  o.compass.baud = 4800.0;
+  std::string err;
+  auto cs = CoSim::create(o, &err);
+  ASSERT_TRUE(cs) << err;
+  ASSERT_EQ(cs->run(&err), 0) << err;
+  EXPECT_GT(cs->compass_bytes_garbled(), 300u);
+  EXPECT_TRUE(cs->commands().empty());  // no heading: no control step
+  const auto& last = cs->recorder().rows().rbegin()->second;
+  EXPECT_EQ(last.x, 0.0);
+  EXPECT_EQ(last.y, -1.3);
+}
 
 }  // namespace
