@@ -237,10 +237,8 @@ void CoSim::arm() {
   if (armed_) avr_cycle_timer_register(avr, t > avr->cycle ? t - avr->cycle : 1, &Glue::timer, this);
 }
 
-uint64_t CoSim::dispatch(uint64_t now) {
+void CoSim::drive_devices(uint64_t now) {
   avr_t* avr = board_->raw();
-  in_dispatch_ = true;
-  if (pending_ping_ && pending_ping_cycle_ <= now) fire_pending_pings(now);
   for (int i = 0; i < kSonars; ++i) {
     Srf05& s = *srf_[static_cast<size_t>(i)];
     for (auto e = s.next_edge(); e && e->cycle <= now; e = s.next_edge()) {
@@ -266,6 +264,12 @@ uint64_t CoSim::dispatch(uint64_t now) {
       ++compass_garbled_;
     tx_.pop_byte();
   }
+}
+
+uint64_t CoSim::dispatch(uint64_t now) {
+  in_dispatch_ = true;
+  if (pending_ping_ && pending_ping_cycle_ <= now) fire_pending_pings(now);
+  drive_devices(now);
   in_dispatch_ = false;
   const uint64_t t = next_event();
   armed_ = t != UINT64_MAX;

@@ -153,6 +153,7 @@ class CoSim {
   void publish_tick(const RobotState& st);
   void arm();
   uint64_t dispatch(uint64_t now);
+  void drive_devices(uint64_t now);
   uint64_t next_event() const;
   void on_trigger(int i, bool level);
   void on_echo_pin(int i, bool level);
