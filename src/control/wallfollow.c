@@ -181,22 +181,23 @@ __attribute__((noinline))
 #endif
 static int32_t wf_pd_term_any(int32_t k, int32_t x) { return wf_mul_q16(k, x * 100); }
 
+/* round(k * |x| * 100 / 65536) for k < 2^16, |x| < 2^15: the two partial
+ * products of wf_mul_q16(k, x * 100) that are not zero, without its
+ * saturation (never reached); the caller puts the sign back. 16-bit
+ * arguments: nothing here outlives a product but the two halves. */
+static uint32_t wf_pd_mag(uint16_t k, uint16_t ax) {
+  uint32_t m = wf_mul16(ax, 100u);
+  uint32_t r = (wf_mul16(k, (uint16_t)m) + 0x8000u) >> 16;
+  return r + wf_mul16(k, (uint16_t)(m >> 16));
+}
+
 /* wf_mul_q16(k, x * 100): Eq. 8's term (gains are rad/s per cm, e in mm,
- * v2 in mrad/s). For 0 <= k < 2^16 and |x| < 2^15 (every checked gain
- * below 1.0 and every e of checked params) the two partial products of
- * wf_mul_q16 that are not zero, without its saturation (never reached). */
+ * v2 in mrad/s); for 0 <= k < 2^16 and |x| < 2^15 (every checked gain
+ * below 1.0 and every e of checked params) through wf_pd_mag. */
 static int32_t wf_pd_term(int32_t k, int32_t x) {
-  uint16_t kk, ax;
-  uint8_t neg;
-  uint32_t m, r;
   if ((uint32_t)k >= 0x10000u || x <= -32768 || x >= 32768) return wf_pd_term_any(k, x);
-  kk = (uint16_t)k;
-  neg = (uint8_t)(x < 0);
-  ax = (uint16_t)(neg ? -x : x);
-  m = wf_mul16(ax, 100u);
-  r = (wf_mul16(kk, (uint16_t)m) + 0x8000u) >> 16;
-  r += wf_mul16(kk, (uint16_t)(m >> 16));
-  return neg ? -(int32_t)r : (int32_t)r;
+  if (x < 0) return -(int32_t)wf_pd_mag((uint16_t)k, (uint16_t)-x);
+  return (int32_t)wf_pd_mag((uint16_t)k, (uint16_t)x);
 }
 
 /* Signed angle a - b wrapped to (-1800, 1800] ddeg. a, b are 0..3599 in
