@@ -29,6 +29,15 @@
 #error "wf_approach's ramp assumes WF_PF_RAMP_MM == 256"
 #endif
 
+/* Functions kept out of their callers: link-time optimisation would put
+ * every step into wf_step, whose registers and stack frame then serve the
+ * largest of them on every tick. */
+#if defined(__GNUC__)
+#define WF_NOINLINE __attribute__((noinline))
+#else
+#define WF_NOINLINE
+#endif
+
 /* ------------------------------------------------------------ integer math */
 
 /* Not inlined: called from many places, a call is smaller than a 32-bit
@@ -867,6 +876,7 @@ static void wf_turn_away(const wf_state_t *s, const wf_params_t *p, const wf_inp
 }
 
 /* Step 2, Eq. 7. */
+WF_NOINLINE
 static void wf_step_align(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           int16_t daz, wf_output_t *out) {
   uint16_t side =
@@ -1001,6 +1011,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
 
 /* Step 4: turn toward the target (target_az, or the bearing of the target
  * point), away from the obstacle, then drive on as in Step 1. */
+WF_NOINLINE
 static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           int16_t daz, const wf_goal_t *g, wf_output_t *out) {
   if (!(s->flags & WF_F_DRIVE)) {
