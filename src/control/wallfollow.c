@@ -212,15 +212,17 @@ static int32_t wf_pd_term(int32_t k, int32_t x) {
 /* Signed angle a - b wrapped to (-1800, 1800] ddeg. a, b are 0..3599 in
  * every valid use (16 bits, no modulo); anything else (a state or a
  * parameter changed by hand) takes the 32-bit path the old core took. */
+WF_NOINLINE static int16_t wf_angle_diff_any(uint16_t a, uint16_t b) {
+  int32_t w = (int32_t)a - (int32_t)b;
+  if (w <= -3600 || w >= 3600) w %= 3600;
+  if (w > 1800) w -= 3600;
+  if (w <= -1800) w += 3600;
+  return (int16_t)w;
+}
+
 static int16_t wf_angle_diff(uint16_t a, uint16_t b) {
   int16_t d;
-  if (a >= 3600u || b >= 3600u) {
-    int32_t w = (int32_t)a - (int32_t)b;
-    if (w <= -3600 || w >= 3600) w %= 3600;
-    if (w > 1800) w -= 3600;
-    if (w <= -1800) w += 3600;
-    return (int16_t)w;
-  }
+  if (a >= 3600u || b >= 3600u) return wf_angle_diff_any(a, b);
   d = (int16_t)((int16_t)a - (int16_t)b);
   if (d > 1800) d = (int16_t)(d - 3600);
   if (d <= -1800) d = (int16_t)(d + 3600);
@@ -561,6 +563,13 @@ static void wf_stop_in_step(uint8_t step, wf_output_t *out) {
 
 /* ------------------------------------------------------------ sensors */
 
+/* wf_range_mm by division (small sonar scales). */
+WF_NOINLINE static uint16_t wf_range_mm_div(uint16_t echo, uint16_t c) {
+  uint32_t n = ((uint32_t)echo << 3) + ((uint32_t)echo << 1) + (uint32_t)(c >> 1);
+  n = wf_udiv(n, c);
+  return (uint16_t)(n > WF_FAR_MM ? WF_FAR_MM : n);
+}
+
 /* Range in mm of sonar reading `echo` (valid, checked), or WF_NONE16:
  * floor((10 echo + c/2) / c), clamped to WF_FAR_MM. The estimate
  * echo * floor(655360 / c) / 65536 is at most 2 below the quotient (the
@@ -569,11 +578,7 @@ static void wf_stop_in_step(uint8_t step, wf_output_t *out) {
 static uint16_t wf_range_mm(const wf_state_t *s, const wf_params_t *p, uint16_t echo) {
   uint16_t c = p->echo_us_per_cm, q, rem;
   if (echo == WF_NO_ECHO) return WF_NONE16;
-  if (s->mm_recip == 0u) { /* c < 11: not the paper's case */
-    uint32_t n = ((uint32_t)echo << 3) + ((uint32_t)echo << 1) + (uint32_t)(c >> 1);
-    n = wf_udiv(n, c);
-    return (uint16_t)(n > WF_FAR_MM ? WF_FAR_MM : n);
-  }
+  if (s->mm_recip == 0u) return wf_range_mm_div(echo, c); /* c < 11: not the paper's */
   q = (uint16_t)(wf_mul16(echo, s->mm_recip) >> 16);
   /* the remainder 10 echo + c/2 - q c is below 3 c < 65536: exact in
    * 16-bit arithmetic (mod 2^16) */
