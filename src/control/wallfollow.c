@@ -439,12 +439,21 @@ void wf_output_stop(wf_output_t *out) {
   out->v2_mrad_s = 0;
 }
 
-/* floor(n / d) for a quotient below 256 (n < 256 d) and d <= 32768: the
- * restoring division of wf_udiv, 8 steps on a 16-bit remainder that stays
- * below d (so its shift never carries out). */
-static uint8_t wf_udiv8(uint32_t n, uint16_t d) {
+/* floor(n / d) for a quotient q <= m < 256 (n < 256 d) and d <= 32768:
+ * the restoring division of wf_udiv on a 16-bit remainder that stays below
+ * d (so its shift never carries out); the leading zero bits of m are
+ * quotient bits 0, shifted in without a compare. */
+static uint8_t wf_udiv8(uint32_t n, uint16_t d, uint8_t m) {
   uint16_t r = (uint16_t)(n >> 8); /* < d */
   uint8_t b = (uint8_t)n, k = 8;
+  if (m == 0u) return 0;
+  while (!(m & 0x80u)) {
+    m = (uint8_t)(m << 1);
+    r = (uint16_t)(r << 1);
+    if (b & 0x80u) r |= 1u;
+    b = (uint8_t)(b << 1);
+    --k;
+  }
   do {
     r = (uint16_t)(r << 1);
     if (b & 0x80u) r |= 1u;
@@ -490,7 +499,7 @@ static uint16_t wf_curve_pulse(const wf_curve_t *c, int32_t w32) {
   den = (uint16_t)((uint16_t)kk[0] - (uint16_t)kk[-1]);
   dp = (uint16_t)(p1 >= p0 ? p1 - p0 : p0 - p1);
   n = wf_mul16(a, dp) + (den >> 1);
-  q = dp < 256u && den <= 0x8000u ? wf_udiv8(n, den) : (uint16_t)wf_udiv(n, den);
+  q = dp < 256u && den <= 0x8000u ? wf_udiv8(n, den, (uint8_t)dp) : (uint16_t)wf_udiv(n, den);
   return (uint16_t)(p1 >= p0 ? p0 + q : p0 - q);
 }
 
