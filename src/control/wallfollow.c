@@ -281,6 +281,25 @@ static void wf_sincos(uint16_t az, int16_t *east, int16_t *north) {
   }
 }
 
+/* floor(mn * 2^14 / mx) for mn <= mx <= 32768, mx >= 1 (the udiv of
+ * (mn << 14) by mx): the quotient is below 2^15, so its top bit is 0 and
+ * 15 restoring steps remain, on a remainder below mx <= 2^15 that never
+ * carries out of 16 bits. */
+static uint16_t wf_ratio_q14(uint16_t mn, uint16_t mx) {
+  uint16_t r = (uint16_t)(mn >> 1), q = (uint16_t)(mn << 15); /* (mn << 14) << 1 */
+  uint8_t k = 15;
+  do {
+    r = (uint16_t)(r << 1);
+    if (q & 0x8000u) r |= 1u;
+    q = (uint16_t)(q << 1);
+    if (r >= mx) {
+      r = (uint16_t)(r - mx);
+      q |= 1u;
+    }
+  } while (--k);
+  return q;
+}
+
 /* Azimuth (ddeg, clockwise from north) of the vector (east dx, north dy),
  * |dx|, |dy| <= 32767, not both 0. atan on the octant's ratio t in [0, 1]:
  * pi/4 t + t (1 - t)(0.2447 + 0.0663 t), |error| < 0.09 deg; one division. */
@@ -289,7 +308,7 @@ static uint16_t wf_bearing(int16_t dx, int16_t dy) {
   uint16_t mn = ax < ay ? ax : ay, mx = ax < ay ? ay : ax, t, u, w, a;
   uint32_t x;
   if (mx == 0u) return 0;
-  t = (uint16_t)wf_udiv((uint32_t)mn << 14, mx); /* Q14, 0..16384 */
+  t = wf_ratio_q14(mn, mx); /* Q14, 0..16384 */
   x = wf_mul16(t, (uint16_t)(16384u - t));
   u = WF_BITS(x, 14); /* t (1 - t) */
   x = wf_mul16(2431u, t);
