@@ -541,13 +541,6 @@ static uint32_t wf_wheel_term(const wf_state_t *s, const wf_params_t *p, uint16_
   return q;
 }
 
-/* Wheel speeds (mrad/s, forward positive) -> out. */
-static void wf_wheels(const wf_params_t *p, int32_t left, int32_t right, uint8_t step,
-                      wf_output_t *out) {
-  out->left_pulse_us = wf_curve_pulse(&p->left, left);
-  out->right_pulse_us = wf_curve_pulse(&p->right, right);
-  out->step = step;
-}
 
 /* (v1, v2) -> wheel speeds (Eqs. 4, 5) -> pulses. v2 yaw rate (positive =
  * counter-clockwise = left turn), mrad/s. Obstacle on the right (the paper):
@@ -560,23 +553,26 @@ static void wf_wheels(const wf_params_t *p, int32_t left, int32_t right, uint8_t
 #define WF_CENTRE 0x80u
 static void wf_drive(const wf_state_t *s, const wf_params_t *p, int32_t v1, int32_t v2,
                      uint8_t step, wf_output_t *out) {
-  int32_t other;
+  int32_t other, left, right;
   if (v1 < -10000) v1 = -10000; /* inline: a call passes three int32 */
   if (v1 > 10000) v1 = 10000;
   if (v2 < -10000) v2 = -10000;
   if (v2 > 10000) v2 = 10000;
   other = (int32_t)wf_wheel_term(s, p, (uint16_t)(v2 < 0 ? -v2 : v2));
+  if (step & WF_CENTRE) other = (int32_t)((uint32_t)other >> 1);
+  if (v2 < 0) other = -other;
+  left = right = v1; /* wheel speeds (mrad/s, forward positive) */
   if (step & WF_CENTRE) {
-    other = (int32_t)((uint32_t)other >> 1);
-    if (v2 < 0) other = -other;
-    wf_wheels(p, v1 - other, v1 + other, (uint8_t)(step & ~WF_CENTRE), out);
+    left -= other;
+    right += other;
+  } else if (p->wall_side == WF_SIDE_RIGHT) {
+    right += other;
   } else {
-    if (v2 < 0) other = -other;
-    if (p->wall_side == WF_SIDE_RIGHT)
-      wf_wheels(p, v1, v1 + other, step, out);
-    else
-      wf_wheels(p, v1 - other, v1, step, out);
+    left -= other;
   }
+  out->left_pulse_us = wf_curve_pulse(&p->left, left);
+  out->right_pulse_us = wf_curve_pulse(&p->right, right);
+  out->step = (uint8_t)(step & ~WF_CENTRE);
   out->v1_mrad_s = (int16_t)v1;
   out->v2_mrad_s = (int16_t)v2;
 }
