@@ -603,10 +603,11 @@ static uint16_t wf_range_mm(const wf_state_t *s, const wf_params_t *p, uint16_t 
   uint16_t c = p->echo_us_per_cm, q, rem;
   if (echo == WF_NO_ECHO) return WF_NONE16;
   if (s->mm_recip == 0u) return wf_range_mm_div(echo, c); /* c < 11: not the paper's */
-  q = (uint16_t)(wf_mul16(echo, s->mm_recip) >> 16);
   /* the remainder 10 echo + c/2 - q c is below 3 c < 65536: exact in
    * 16-bit arithmetic (mod 2^16) */
-  rem = (uint16_t)((uint16_t)(echo * 10u) + (uint16_t)(c >> 1) - (uint16_t)(q * (unsigned)c));
+  rem = (uint16_t)((uint16_t)(echo * 10u) + (uint16_t)(c >> 1));
+  q = (uint16_t)(wf_mul16(echo, s->mm_recip) >> 16);
+  rem = (uint16_t)(rem - (uint16_t)(q * (unsigned)c));
   while (rem >= c) {
     rem = (uint16_t)(rem - c);
     ++q;
