@@ -906,7 +906,6 @@ static void wf_turn_away(const wf_state_t *s, const wf_params_t *p, const wf_inp
 }
 
 /* Step 2, Eq. 7. */
-WF_NOINLINE
 static void wf_step_align(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           int16_t daz, wf_output_t *out) {
   uint16_t side =
@@ -1041,7 +1040,6 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
 
 /* Step 4: turn toward the target (target_az, or the bearing of the target
  * point), away from the obstacle, then drive on as in Step 1. */
-WF_NOINLINE
 static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           int16_t daz, const wf_goal_t *g, wf_output_t *out) {
   if (!(s->flags & WF_F_DRIVE)) {
