@@ -29,9 +29,7 @@
 #error "wf_approach's ramp assumes WF_PF_RAMP_MM == 256"
 #endif
 
-/* Functions kept out of their callers: link-time optimisation would put
- * every step into wf_step, whose registers and stack frame then serve the
- * largest of them on every tick. */
+/* Kept out of its callers (the comment at each use says why). */
 #if defined(__GNUC__)
 #define WF_NOINLINE __attribute__((noinline))
 #else
@@ -42,9 +40,7 @@
 
 /* Not inlined: called from many places, a call is smaller than a 32-bit
  * compare pair (flash is what the ATmega162 lacks). */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static int32_t wf_clamp32(int32_t x, int32_t lo, int32_t hi) {
   if (x < lo) return lo;
   if (x > hi) return hi;
@@ -113,9 +109,7 @@ static uint32_t wf_mul16(uint16_t a, uint16_t b) {
               (uint8_t)((uint8_t)((x) >> 8) >> ((s) - 8))))
 
 /* (uint16_t)((a * b) >> 15): a Q15 product. */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static uint16_t wf_mul_q15(uint16_t a, uint16_t b) {
   uint32_t x = wf_mul16(a, b);
   return WF_BITS(x, 15);
@@ -139,9 +133,7 @@ static int32_t wf_round_div8(int32_t num) {
  * 32-bit arithmetic (16x16 partial products), identical on every target.
  * Not inlined: its callers' fast paths would otherwise save all the
  * registers this general path needs on every call. */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static int32_t wf_mul_q16(int32_t a, int32_t b) {
   uint32_t ua, ub, r, t;
   uint16_t ah, al, bh, bl; /* 16-bit halves: 16x16->32 products on the AVR */
@@ -185,9 +177,7 @@ static int32_t wf_mul_q16(int32_t a, int32_t b) {
 
 /* wf_pd_term's general case; not inlined (its registers would be saved
  * on every call of the fast path). */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static int32_t wf_pd_term_any(int32_t k, int32_t x) { return wf_mul_q16(k, x * 100); }
 
 /* round(k * |x| * 100 / 65536) for k < 2^16, |x| < 2^15: the two partial
@@ -209,9 +199,8 @@ static int32_t wf_pd_term(int32_t k, int32_t x) {
   return (int32_t)wf_pd_mag((uint16_t)k, (uint16_t)x);
 }
 
-/* Signed angle a - b wrapped to (-1800, 1800] ddeg. a, b are 0..3599 in
- * every valid use (16 bits, no modulo); anything else (a state or a
- * parameter changed by hand) takes the 32-bit path the old core took. */
+/* wf_angle_diff for a state or parameter changed by hand (32 bits; not
+ * inlined, so the 16-bit path saves no registers for it). */
 WF_NOINLINE static int16_t wf_angle_diff_any(uint16_t a, uint16_t b) {
   int32_t w = (int32_t)a - (int32_t)b;
   if (w <= -3600 || w >= 3600) w %= 3600;
@@ -220,6 +209,9 @@ WF_NOINLINE static int16_t wf_angle_diff_any(uint16_t a, uint16_t b) {
   return (int16_t)w;
 }
 
+/* Signed angle a - b wrapped to (-1800, 1800] ddeg. a, b are 0..3599 in
+ * every valid use (16 bits, no modulo); anything else (a state or a
+ * parameter changed by hand) takes the 32-bit path the old core took. */
 static int16_t wf_angle_diff(uint16_t a, uint16_t b) {
   int16_t d;
   if (a >= 3600u || b >= 3600u) return wf_angle_diff_any(a, b);
@@ -587,7 +579,8 @@ static void wf_stop_in_step(uint8_t step, wf_output_t *out) {
 
 /* ------------------------------------------------------------ sensors */
 
-/* wf_range_mm by division (small sonar scales). */
+/* wf_range_mm by division (small sonar scales; not inlined, so the usual
+ * path saves no registers for it). */
 WF_NOINLINE static uint16_t wf_range_mm_div(uint16_t echo, uint16_t c) {
   uint32_t n = ((uint32_t)echo << 3) + ((uint32_t)echo << 1) + (uint32_t)(c >> 1);
   n = wf_udiv(n, c);
@@ -665,9 +658,7 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
 /* The smallest echo whose range (floor((10 echo + c/2) / c)) is >= mm:
  * range < mm <=> 10 echo + c/2 < mm c <=> echo < ceil((mm c - c/2) / 10).
  * Saturated to 16 bits (then every valid echo is below it). */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static uint16_t wf_echo_for(uint32_t mm, uint16_t c) {
   uint32_t n = (mm * c - (c >> 1) + 9u) / 10u;
   return (uint16_t)(n > 0xFFFFu ? 0xFFFFu : n);
@@ -729,9 +720,7 @@ static int wf_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_
 
 /* x / 1024 truncated toward zero (no implementation-defined shift of a
  * negative number), clamped to +-WF_POINT_MAX_MM. */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static int16_t wf_q10_mm(int32_t x) {
   uint32_t u = x >= 0 ? (uint32_t)x : 0u - (uint32_t)x;
   uint16_t m = u >= ((uint32_t)WF_POINT_MAX_MM + 1u) << 10 ? (uint16_t)WF_POINT_MAX_MM
@@ -743,9 +732,7 @@ static int16_t wf_q10_mm(int32_t x) {
  * |c| <= 16384, wrapping as int32 addition does on every target: on the
  * magnitudes with 16x16-bit products; a negative h c rounds as
  * (8192 - |h c|) >> 14 = -((|h c| + 8191) >> 14). */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static int32_t wf_pose_add(int32_t acc, int16_t ds, uint16_t h, int16_t c) {
   uint32_t x = wf_mul16(h, (uint16_t)(c < 0 ? -c : c)) + (c < 0 ? 8191u : 8192u);
   uint32_t d = wf_mul16((uint16_t)(ds < 0 ? -ds : ds), WF_BITS(x, 14));
@@ -1070,9 +1057,7 @@ static int wf_arrived(wf_state_t *s, const wf_params_t *p, uint32_t d2, wf_outpu
 /* Not inlined into the caller (link-time optimisation would put it in the
  * firmware's main loop, whose many live values push wf_step's onto the
  * stack). */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_output_t *out) {
   int16_t daz = 0;
   wf_goal_t g; /* point goal only (the area goal never reads it) */
