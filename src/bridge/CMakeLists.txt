@@ -1,18 +1,15 @@
 # echorig::bridge: the only code that knows lcm-gen types and channel names.
 # Plain structs <-> LCM bytes, validated never-throwing decoders, channel
 # constants, the LCM URL rule, run ids and the sensor TickAssembler. No
-# socket, thread or clock. echorig::lcm_bridge is the same library (its first
-# API, echorig/lcm_bridge.hpp, is kept for code not yet moved over).
+# socket, thread or clock.
 add_library(echorig_bridge STATIC
   wire.cpp
   codec_run.cpp
   codec_mission.cpp
   codec_hil.cpp
   codec_any.cpp
-  tick_assembler.cpp
-  legacy_lcm_bridge.cpp)
+  tick_assembler.cpp)
 add_library(echorig::bridge ALIAS echorig_bridge)
-add_library(echorig::lcm_bridge ALIAS echorig_bridge)
 target_include_directories(echorig_bridge PUBLIC "${ECHORIG_SOURCE_DIR}/include")
 target_link_libraries(echorig_bridge
   PUBLIC echorig::lcmtypes

@@ -116,7 +116,7 @@ void ControllerNode::on_part(const char* channel, const bb::Decoded<bb::InRun<Pa
 void ControllerNode::on_mission(const void* data, size_t size) {
   const auto d = bb::decode_mission(data, size);
   if (!d) return drop(bb::kChannelMission, d.error);
-  if (!follow(d->run_id, -1, "MISSION") || counters_.mission_seen) return;
+  if (!follow(d->run_id, -1, bb::kChannelMission) || counters_.mission_seen) return;
   counters_.mission_seen = true;
   const bb::Mission& m = d->msg;
   cfg_.lockstep = m.lockstep;

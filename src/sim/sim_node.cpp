@@ -201,7 +201,7 @@ void SimNode::on_message(const std::string& channel, const void* data, size_t si
   if (channel == bb::kChannelWheelCmd) return on_wheel_cmd(data, size, now_us);
   if (channel == bb::kChannelMission) {
     const auto m = bb::decode_mission(data, size);
-    if (m && m->run_id != cfg_.run_id) note_other_run(m->run_id, "MISSION");
+    if (m && m->run_id != cfg_.run_id) note_other_run(m->run_id, bb::kChannelMission);
   }
 }
 
@@ -214,7 +214,7 @@ void SimNode::on_wheel_cmd(const void* data, size_t size, int64_t now_us) {
   }
   if (d->run_id != cfg_.run_id) {
     ++counters_.other_run;
-    return note_other_run(d->run_id, "WHEEL_CMD");
+    return note_other_run(d->run_id, bb::kChannelWheelCmd);
   }
   if (finished_ || !started_) return;
   const int64_t tick = d->msg.tick;

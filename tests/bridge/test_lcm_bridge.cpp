@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "echorig/lcm_bridge.hpp"
+#include "lcm_bridge.hpp"
 
 using namespace echorig;
 using namespace echorig::lcm_bridge;

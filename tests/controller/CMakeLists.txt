@@ -3,7 +3,7 @@
 if(TARGET echorig-controller)
   echorig_add_gtest(test_controller_process
     SOURCES test_controller_process.cpp
-    LIBS echorig::control_config echorig::lcm_bridge echorig::lcmtypes PkgConfig::LCM
+    LIBS echorig::control_config echorig::test_lcm_bridge echorig::lcmtypes PkgConfig::LCM
     LABELS integration
     TIMEOUT 60)
   target_compile_definitions(test_controller_process PRIVATE

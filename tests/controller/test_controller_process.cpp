@@ -28,7 +28,7 @@
 #include "child_process.hpp"
 #include "echorig/control/core_io.hpp"
 #include "echorig/bridge/codec.hpp"
-#include "echorig/lcm_bridge.hpp"
+#include "lcm_bridge.hpp"
 
 #if defined(__GNUC__)
 #pragma GCC diagnostic push

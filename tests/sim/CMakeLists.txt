@@ -1,7 +1,7 @@
 # echorig-sim as a real process over LCM (ports 17600-17649).
 echorig_add_gtest(test_sim_process
   SOURCES test_sim_process.cpp
-  LIBS echorig::lcm_bridge PkgConfig::LCM
+  LIBS echorig::test_lcm_bridge PkgConfig::LCM
   LABELS integration
   TIMEOUT 120)
 target_compile_definitions(test_sim_process PRIVATE

@@ -26,7 +26,7 @@
 
 #include "child_process.hpp"
 #include "echorig/bridge/codec.hpp"
-#include "echorig/lcm_bridge.hpp"
+#include "lcm_bridge.hpp"
 
 using namespace echorig;
 using namespace echorig::lcm_bridge;

@@ -22,7 +22,7 @@ target_link_libraries(echorig_hil_test_support
 # echorig-hil as a process over a pty, the test playing sim and fake MCU.
 echorig_add_gtest(test_hil_adapter_pty
   SOURCES test_adapter_pty.cpp
-  LIBS echorig_hil_test_support echorig::hil_adapter_core echorig::lcm_bridge
+  LIBS echorig_hil_test_support echorig::hil_adapter_core echorig::test_lcm_bridge
        echorig::control_config PkgConfig::LCM
   LABELS integration
   TIMEOUT 120)
@@ -43,7 +43,7 @@ add_dependencies(test_hil_adapter_cli echorig-hil)
 if(TARGET echorig-sim AND TARGET echorig-fw-host)
   echorig_add_gtest(test_hil_e2e
     SOURCES test_hil_e2e.cpp
-    LIBS echorig_hil_test_support echorig::hil_adapter_core echorig::lcm_bridge PkgConfig::LCM
+    LIBS echorig_hil_test_support echorig::hil_adapter_core echorig::test_lcm_bridge PkgConfig::LCM
     LABELS integration
     TIMEOUT 300)
   target_compile_definitions(test_hil_e2e PRIVATE

@@ -19,7 +19,7 @@
 
 #include "echorig/hil/adapter_core.hpp"
 #include "echorig/control/core_io.hpp"
-#include "echorig/lcm_bridge.hpp"
+#include "lcm_bridge.hpp"
 #include "echorig/scenario.hpp"
 #include "../protocol/codec_helpers.hpp"
 #include "pty_support.hpp"

@@ -21,7 +21,7 @@
 #pragma GCC diagnostic pop
 
 #include "echorig/hil/adapter_core.hpp"
-#include "echorig/lcm_bridge.hpp"
+#include "lcm_bridge.hpp"
 #include "pty_support.hpp"
 
 namespace lb = echorig::lcm_bridge;

@@ -1,10 +1,10 @@
-// echorig LCM bridge, the first API (lcm-gen types in the interface). Kept so
-// code written against it still builds; new code uses echorig/bridge/*.hpp,
-// which hides the lcm-gen types and carries the run id. Everything here is a
-// thin layer over echorig::bridge: the same validation, the same
-// never-throwing raw decoders (run ids are dropped: callers of this API do
-// not follow runs), the same TickAssembler. Library target echorig::bridge
-// (also reachable as echorig::lcm_bridge).
+// Test-only: lcm-gen messages <-> the bridge's structs, for tests that play
+// a process's peer with lcm-gen types (typed lcm::LCM subscriptions, crafted
+// messages with bad fields). Product code uses echorig/bridge/*.hpp, which
+// hides the lcm-gen types and carries the run id. Everything here is a thin
+// layer over echorig::bridge: the same validation, the same never-throwing
+// raw decoders (run ids are dropped), the same TickAssembler. Library target
+// echorig::test_lcm_bridge (tests/support/CMakeLists.txt).
 #pragma once
 
 #include <cstddef>

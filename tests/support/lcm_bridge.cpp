@@ -1,7 +1,7 @@
-// The first bridge API (echorig/lcm_bridge.hpp) over echorig::bridge: every
+// The tests' lcm-gen layer (lcm_bridge.hpp) over echorig::bridge: every
 // function goes through the bridge's bytes, so there is one encoder and one
 // validator per type.
-#include "echorig/lcm_bridge.hpp"
+#include "lcm_bridge.hpp"
 
 #include "echorig/bridge/codec.hpp"
 
