@@ -469,10 +469,12 @@ void AdapterCore::handle_command(const ::hil_command_t& c, int64_t now_us) {
     if (!(have_answered_ && c.tick == static_cast<uint32_t>(last_answered_tick_))) ++late_;
     return;
   }
-  if (!(c.flags & HIL_FLAG_PARAMS_SET) && configured_) {
-    // The MCU lost our parameters without us seeing its BOOT (a reset whose
-    // BOOT was corrupted on the line). Its answer was computed with its
-    // defaults: never forward it; reload instead.
+  if (!(c.flags & HIL_FLAG_PARAMS_SET)) {
+    // Computed with the MCU's defaults: never forwarded. While we load
+    // (after a reset BOOT) the tick waits for the link (lockstep re-sends
+    // it then); otherwise the MCU lost our parameters without us seeing its
+    // BOOT (corrupted on the line): reload.
+    if (!configured_) return;
     log(LogLine::Warn, fmt("tick %lld: MCU answers without our parameters (reset not seen?): "
                            "answer dropped, reloading",
                            static_cast<long long>(p->tick)));

@@ -1,11 +1,22 @@
-# echorig-hil tests: the link logic against a fake MCU (unit), and the
-# executable over pseudo-terminals (integration / hil).
+# echorig-hil tests: the link logic against the real firmware on a fake
+# board (unit), and the executable over pseudo-terminals (integration / hil).
 if(NOT TARGET echorig_hil_adapter_core)
   return()
 endif()
+# The real firmware (fw_app, HIL mode) on the firmware tests' fake board,
+# as the adapter tests' MCU.
+add_library(echorig_hil_test_firmware STATIC
+  firmware_mcu.cpp ${ECHORIG_SOURCE_DIR}/tests/hil/firmware/fake_board.cpp)
+target_include_directories(echorig_hil_test_firmware PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR} ${ECHORIG_SOURCE_DIR}/tests/hil/firmware)
+target_link_libraries(echorig_hil_test_firmware
+  PUBLIC echorig_fw_app_hil echorig::hil_protocol
+  PRIVATE echorig::warnings)
+
 echorig_add_gtest(test_hil_adapter_core
   SOURCES test_adapter_core.cpp
-  LIBS echorig::hil_adapter_core echorig::control echorig::control_config
+  LIBS echorig::hil_adapter_core echorig_hil_test_firmware echorig::control
+       echorig::control_config
   LABELS unit)
 
 echorig_add_gtest(test_hil_adapter_options
@@ -16,10 +27,11 @@ echorig_add_gtest(test_hil_adapter_options
 add_library(echorig_hil_test_support STATIC pty_support.cpp)
 target_include_directories(echorig_hil_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(echorig_hil_test_support
-  PUBLIC echorig::hil_protocol echorig::control Threads::Threads
+  PUBLIC echorig_hil_test_firmware echorig::hil_protocol echorig::control Threads::Threads
   PRIVATE echorig::warnings)
 
-# echorig-hil as a process over a pty, the test playing sim and fake MCU.
+# echorig-hil as a process over a pty, the test playing the sim, the firmware
+# (on the fake board) on the other end.
 echorig_add_gtest(test_hil_adapter_pty
   SOURCES test_adapter_pty.cpp
   LIBS echorig_hil_test_support echorig::hil_adapter_core echorig::test_lcm_bridge

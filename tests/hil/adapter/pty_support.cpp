@@ -121,64 +121,60 @@ bool write_all(int fd, const std::vector<uint8_t>& b) {
 
 }  // namespace
 
-// ---------------------------------------------------------------- FakeMcuPeer
-FakeMcuPeer::FakeMcuPeer(int master_fd, FaultSpec faults) : fd_(master_fd), spec_(faults) {
+// ---------------------------------------------------------------- FirmwarePeer
+FirmwarePeer::FirmwarePeer(int master_fd, FaultSpec faults) : fd_(master_fd), spec_(faults) {
   th_ = std::thread([this] { loop(); });
 }
 
-FakeMcuPeer::~FakeMcuPeer() { stop(); }
+FirmwarePeer::~FirmwarePeer() { stop(); }
 
-void FakeMcuPeer::stop() {
+void FirmwarePeer::stop() {
   stop_ = true;
   if (th_.joinable()) th_.join();
 }
 
-void FakeMcuPeer::reset(uint8_t cause) {
+void FirmwarePeer::reset(uint8_t cause) {
   reset_cause_ = cause;
   reset_req_ = true;
 }
 
-void FakeMcuPeer::with_mcu(const std::function<void(FakeMcu&)>& f) {
+void FirmwarePeer::with_mcu(const std::function<void(FirmwareMcu&)>& f) {
   std::lock_guard<std::mutex> lk(mu_);
   f(mcu_);
 }
 
-void FakeMcuPeer::loop() {
+void FirmwarePeer::loop() {
   Rng rng_in(spec_.seed), rng_out(spec_.seed ^ 0x5555);
   const int64_t t0 = now_ms();
-  auto send = [&](std::vector<uint8_t> b) {
+  // The firmware's clock: microseconds since the peer started.
+  const auto clock = [&] {
+    using namespace std::chrono;
+    const int64_t us =
+        duration_cast<microseconds>(steady_clock::now().time_since_epoch()).count();
+    return static_cast<uint32_t>(us - t0 * 1000);
+  };
+  const auto send = [&](std::vector<uint8_t> b) {
+    if (b.empty()) return;
     faults_ += mangle(b, spec_, rng_out);
     write_all(fd_, b);
   };
+  std::vector<uint8_t> out;
   {
     std::lock_guard<std::mutex> lk(mu_);
-    mcu_.set_time_ms(0);
-    mcu_.reset(HIL_RESET_POWER_ON);
+    out = mcu_.reset(HIL_RESET_POWER_ON, clock());
   }
-  int64_t next_boot = 0, next_status = 1000;
+  send(out);
   while (!stop_) {
-    int64_t t = now_ms() - t0;
-    std::vector<uint8_t> out;
     {
       std::lock_guard<std::mutex> lk(mu_);
-      mcu_.set_time_ms(static_cast<uint32_t>(t));
-      if (reset_req_.exchange(false)) {
-        mcu_.reset(reset_cause_);
-        next_boot = t;
-      }
-      if (t >= next_boot && !mcu_.params_set()) {  // BOOT until configured
-        out = mcu_.boot_frame();
-        next_boot = t + 1000;
-      }
-      if (t >= next_status) {
-        std::vector<uint8_t> s = mcu_.status_frame();
-        out.insert(out.end(), s.begin(), s.end());
-        next_status = t + 1000;
-      }
+      out.clear();
+      if (reset_req_.exchange(false)) out = mcu_.reset(reset_cause_, clock());
+      const std::vector<uint8_t> more = mcu_.poll(clock());  // timers
+      out.insert(out.end(), more.begin(), more.end());
     }
-    if (!out.empty()) send(out);
+    send(out);
     struct pollfd p{fd_, POLLIN, 0};
-    int r = ::poll(&p, 1, 20);
+    int r = ::poll(&p, 1, 10);
     if (r <= 0) continue;
     if (p.revents & POLLIN) {
       uint8_t buf[512];
@@ -186,13 +182,11 @@ void FakeMcuPeer::loop() {
       if (n > 0) {
         std::vector<uint8_t> in(buf, buf + n);
         faults_ += mangle(in, spec_, rng_in);
-        std::vector<uint8_t> resp;
         {
           std::lock_guard<std::mutex> lk(mu_);
-          mcu_.set_time_ms(static_cast<uint32_t>(now_ms() - t0));
-          resp = mcu_.feed(in.data(), in.size());
+          out = mcu_.feed(clock(), in.data(), in.size());
         }
-        if (!resp.empty()) send(resp);
+        send(out);
       }
     } else if (p.revents & (POLLHUP | POLLERR)) {
       // No slave open right now (the adapter reconnecting): wait.

@@ -1,6 +1,7 @@
-// Test support for echorig-hil over pseudo-terminals: pty pairs, a fake MCU
-// peer thread on a pty master, a seeded fault-injecting relay between two pty
-// masters, child processes with logs, and a private temp directory.
+// Test support for echorig-hil over pseudo-terminals: pty pairs, the real
+// firmware as a peer thread on a pty master, a seeded fault-injecting relay
+// between two pty masters, child processes with logs, and a private temp
+// directory.
 #pragma once
 
 #include <atomic>
@@ -11,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "fake_mcu.hpp"
+#include "firmware_mcu.hpp"
 
 namespace hiltest {
 
@@ -58,24 +59,27 @@ struct FaultSpec {
                  // 8N1 line at this rate (10 bits per byte); 0 = no pacing
 };
 
-// Runs a FakeMcu on a pty master in a thread: BOOT at start, answers
-// everything, STATUS every second. Optional faults on both directions.
-class FakeMcuPeer {
+// Runs the firmware (FirmwareMcu: fw_app on the fake board, on the wall
+// clock) on a pty master in a thread: its power-on BOOT at start, then its
+// own dialogue (BOOT until configured, answers, STATUS every second, stale
+// stops). Optional faults on both directions. One at a time per process
+// (the fake board is global).
+class FirmwarePeer {
  public:
-  explicit FakeMcuPeer(int master_fd, FaultSpec faults = {});
-  ~FakeMcuPeer();
+  explicit FirmwarePeer(int master_fd, FaultSpec faults = {});
+  ~FirmwarePeer();
   void stop();
-  // Reset the MCU (e.g. watchdog) and announce it with BOOT.
+  // Reset the MCU (e.g. watchdog); the firmware announces it with BOOT.
   void reset(uint8_t cause);
   // Run f on the MCU under its lock (for inspection / knobs).
-  void with_mcu(const std::function<void(FakeMcu&)>& f);
+  void with_mcu(const std::function<void(FirmwareMcu&)>& f);
   uint64_t faults_injected() const { return faults_.load(); }
 
  private:
   void loop();
   int fd_;
   FaultSpec spec_;
-  FakeMcu mcu_;
+  FirmwareMcu mcu_;
   std::mutex mu_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> reset_req_{false};

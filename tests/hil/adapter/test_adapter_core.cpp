@@ -1,7 +1,7 @@
-// Unit tests of echorig-hil's link logic (AdapterCore) against a fake MCU
-// (real codec, real control core), in virtual time: bring-up and parameter
-// loading, tick relay, retries, lost answers, MCU resets, garbage on the
-// line, reconnects, rejected parameters, statistics.
+// Unit tests of echorig-hil's link logic (AdapterCore) against the real
+// firmware (fw_app on the fake board, firmware_mcu.hpp), in virtual time:
+// bring-up and parameter loading, tick relay, retries, lost answers, MCU
+// resets, garbage on the line, reconnects, rejected parameters, statistics.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +13,8 @@
 #include "../protocol/codec_helpers.hpp"
 #include "echorig/control/core_io.hpp"
 #include "echorig/hil/adapter_core.hpp"
-#include "fake_mcu.hpp"
+#include "echorig/fw/fw_app.h"
+#include "firmware_mcu.hpp"
 #include "test_frames.hpp"
 
 using echorig::SensorFrame;
@@ -21,7 +22,7 @@ using echorig::hil::AdapterConfig;
 using echorig::hil::AdapterCore;
 using echorig::hil::LinkState;
 using echorig::hil::LogLine;
-using hiltest::FakeMcu;
+using hiltest::FirmwareMcu;
 using hiltest::frame;
 
 namespace {
@@ -42,13 +43,15 @@ AdapterConfig test_config() {
   return c;
 }
 
-// AdapterCore <-> FakeMcu with a one-way delay, in virtual microseconds.
+// AdapterCore <-> the firmware with a one-way delay, in virtual
+// microseconds. The firmware runs a main-loop pass every 100 us step; its
+// power-on BOOT is not on the line (the adapter had not opened the port).
 struct Harness {
   AdapterCore core;
-  FakeMcu mcu;
+  FirmwareMcu mcu;
   int64_t now = 0;
   int64_t delay_us = 1000;  // each direction
-  bool mcu_alive = true;     // false: the MCU hears nothing (powered off)
+  bool mcu_alive = true;     // false: powered off (hears, says and does nothing)
   std::function<void(std::vector<uint8_t>&)> pc_to_mcu, mcu_to_pc;  // manglers
   std::deque<std::pair<int64_t, std::vector<uint8_t>>> to_mcu, to_pc;
 
@@ -82,14 +85,9 @@ struct Harness {
     while (!to_mcu.empty() && to_mcu.front().first <= now) {
       std::vector<uint8_t> b = std::move(to_mcu.front().second);
       to_mcu.pop_front();
-      if (!mcu_alive) continue;
-      mcu.set_time_ms(static_cast<uint32_t>(now / 1000));
-      std::vector<uint8_t> r = mcu.feed(b.data(), b.size());
-      if (!r.empty()) {
-        if (mcu_to_pc) mcu_to_pc(r);
-        to_pc.emplace_back(now + delay_us, r);
-      }
+      if (mcu_alive) mcu_sent(mcu.feed(mcu_clock(), b.data(), b.size()));
     }
+    if (mcu_alive) mcu_sent(mcu.poll(mcu_clock()));
     while (!to_pc.empty() && to_pc.front().first <= now) {
       std::vector<uint8_t> b = std::move(to_pc.front().second);
       to_pc.pop_front();
@@ -109,8 +107,19 @@ struct Harness {
     step();
   }
 
-  // MCU -> PC bytes outside the request/response flow (BOOT after a reset).
+  uint32_t mcu_clock() const { return static_cast<uint32_t>(now); }
+  void mcu_sent(std::vector<uint8_t> r) {
+    if (r.empty()) return;
+    if (mcu_to_pc) mcu_to_pc(r);
+    to_pc.emplace_back(now + delay_us, std::move(r));
+  }
+  // Bytes on the MCU -> PC line that the firmware did not send (garbage).
   void mcu_says(const std::vector<uint8_t>& b) { to_pc.emplace_back(now + delay_us, b); }
+  // The MCU resets now (its BOOT goes on the line unless lose_boot).
+  void reset_mcu(uint8_t cause, bool lose_boot = false) {
+    std::vector<uint8_t> boot = mcu.reset(cause, mcu_clock());
+    if (!lose_boot) mcu_sent(std::move(boot));
+  }
 
   bool logged(const std::string& needle) const {
     for (const LogLine& l : logs) {
@@ -159,7 +168,8 @@ TEST(HilAdapterCore, BringUpLoadsScenarioParamsAndRelaysEveryTick) {
   EXPECT_EQ(h.mcu.link().period_ms, 100);
   EXPECT_EQ(h.mcu.link().stale_periods, 5);
   ASSERT_EQ(h.boots.size(), 1u);
-  EXPECT_EQ(h.boots[0].fw_major, 9);
+  EXPECT_EQ(h.boots[0].fw_major, static_cast<int32_t>(FW_VERSION_MAJOR));
+  EXPECT_EQ(h.boots[0].board, HIL_BOARD_POSIX);
   EXPECT_EQ(h.boots[0].reset_cause_text, "power-on");
   EXPECT_FALSE(h.boots[0].is_reset);
   EXPECT_TRUE(h.logged("link up"));
@@ -198,7 +208,7 @@ TEST(HilAdapterCore, BringUpLoadsScenarioParamsAndRelaysEveryTick) {
   // 1 ms each way in 100 us steps: every round trip is 2.0-2.1 ms.
   EXPECT_GE(st.latency_median_us, 2000.0);
   EXPECT_LE(st.latency_max_us, 2100.0);
-  EXPECT_EQ(h.mcu.steps, static_cast<uint32_t>(n));
+  EXPECT_EQ(h.mcu.steps(), static_cast<uint32_t>(n));
   // Wire bytes PC -> MCU per tick: exactly one SENSOR frame.
   EXPECT_EQ(h.pc_sent.back().size(), HIL_WIRE_LEN(HIL_LEN_SENSOR));
 }
@@ -219,7 +229,8 @@ TEST(HilAdapterCore, HelloRepeatsUntilTheMcuBootsAndTicksWaitMeanwhile) {
   EXPECT_EQ(h.core.stats().not_ready, 2);
   EXPECT_EQ(h.count_logs("link not up"), 1);
   EXPECT_TRUE(h.cmds.empty());
-  h.mcu_alive = true;  // power on: the next HELLO is answered
+  h.mcu_alive = true;  // power on: its BOOT starts the loading
+  h.reset_mcu(HIL_RESET_POWER_ON);
   h.run(1100000);
   EXPECT_EQ(h.core.state(), LinkState::Running);
   h.core.on_sensor_frame(frame(2), h.now);
@@ -231,7 +242,7 @@ TEST(HilAdapterCore, HelloRepeatsUntilTheMcuBootsAndTicksWaitMeanwhile) {
 TEST(HilAdapterCore, NoAnswerIsRetriedThenGivenUpWithALogLine) {
   Harness h;
   h.bring_up();
-  h.mcu.answer_sensors = false;
+  h.mcu.lose_sensors = true;
   const int64_t timeout = h.core.answer_timeout_us();
   EXPECT_EQ(timeout, 30000);  // 4 x 4.95 ms < 30 ms floor at 115200
   const int retries = h.core.sensor_retries();
@@ -240,11 +251,12 @@ TEST(HilAdapterCore, NoAnswerIsRetriedThenGivenUpWithALogLine) {
   h.run((retries + 1) * timeout + 5000);
   EXPECT_TRUE(h.cmds.empty());
   EXPECT_EQ(h.mcu.sensors, static_cast<uint32_t>(retries + 1));  // first try + retries
+  EXPECT_EQ(h.mcu.steps(), 0u);
   echorig::bridge::HilStats st = h.core.stats();
   EXPECT_EQ(st.retries, retries);
   EXPECT_EQ(st.no_answer, 1);
   EXPECT_TRUE(h.logged("tick 0: no COMMAND from the MCU"));
-  h.mcu.answer_sensors = true;
+  h.mcu.lose_sensors = false;
   h.core.on_sensor_frame(frame(1), h.now);
   h.run(5000);
   ASSERT_EQ(h.cmds.size(), 1u);
@@ -263,7 +275,7 @@ TEST(HilAdapterCore, LostCommandIsRecoveredByARepeatWithoutASecondStep) {
   ASSERT_EQ(h.cmds.size(), 1u);
   std::vector<wf_output_t> want = expected_outputs(test_config().params, 1);
   EXPECT_EQ(h.cmds[0].cmd.left_pulse_us, want[0].left_pulse_us);
-  EXPECT_EQ(h.mcu.steps, 1u);
+  EXPECT_EQ(h.mcu.steps(), 1u);
   EXPECT_EQ(h.mcu.repeats, 1u);
   echorig::bridge::HilStats st = h.core.stats();
   EXPECT_EQ(st.retries, 1);
@@ -278,15 +290,13 @@ TEST(HilAdapterCore, McuResetMidRunIsLoggedAndParamsAreReloaded) {
     h.core.on_sensor_frame(frame(k), h.now);
     h.run(5000);
   }
-  h.run(2000000);  // MCU uptime grows; a heartbeat tells the adapter
-  h.mcu.set_time_ms(static_cast<uint32_t>(h.now / 1000));
-  h.mcu_says(h.mcu.status_frame());
-  h.run(5000);
-  ASSERT_EQ(h.statuses.size(), 1u);
-  EXPECT_GE(h.statuses[0].uptime_ms, 2000);
-  EXPECT_TRUE(h.statuses[0].flags & HIL_FLAG_PARAMS_SET);
-  h.mcu.reset(HIL_RESET_WATCHDOG);
-  h.mcu_says(h.mcu.boot_frame());
+  h.run(2000000);  // MCU uptime grows; its STATUS heartbeats tell the adapter
+  ASSERT_EQ(h.statuses.size(), 2u);  // one a second
+  EXPECT_GE(h.statuses.back().uptime_ms, 2000);
+  EXPECT_TRUE(h.statuses.back().flags & HIL_FLAG_PARAMS_SET);
+  EXPECT_TRUE(h.statuses.back().flags & HIL_FLAG_STALE);  // no ticks for 2 s
+  EXPECT_TRUE(h.logged("MCU error: stale"));
+  h.reset_mcu(HIL_RESET_WATCHDOG);
   h.run(30000);
   EXPECT_EQ(h.core.state(), LinkState::Running);
   ASSERT_EQ(h.boots.size(), 2u);
@@ -309,7 +319,7 @@ TEST(HilAdapterCore, ResetWhoseBootWasLostIsCaughtByTheMissingParamsFlag) {
   h.bring_up();
   h.core.on_sensor_frame(frame(0), h.now);
   h.run(5000);
-  h.mcu.reset(HIL_RESET_BROWN_OUT);  // its BOOT is lost on the line
+  h.reset_mcu(HIL_RESET_BROWN_OUT, /*lose_boot=*/true);
   h.core.on_sensor_frame(frame(1), h.now);
   h.run(30000);
   EXPECT_TRUE(h.logged("without our parameters"));
@@ -328,7 +338,7 @@ TEST(HilAdapterCore, GarbageAndTruncatedFramesAreCountedAndLoggedAtMostOncePerSe
     std::vector<uint8_t> junk;
     for (int j = 0; j < 30; ++j) junk.push_back(rng.byte());
     junk.push_back(0);
-    std::vector<uint8_t> trunc = h.mcu.status_frame();
+    std::vector<uint8_t> trunc = hiltest::status_frame_bytes(static_cast<uint32_t>(h.now / 1000));
     trunc.resize(trunc.size() / 2);  // a truncated STATUS
     trunc.push_back(0);
     h.mcu_says(junk);
@@ -437,10 +447,10 @@ TEST(HilAdapterCore, SupersededTickStillPublishedWhenItsAnswerComesInTime) {
   EXPECT_EQ(st.retries, 0);
   // A superseded tick the MCU never answers is given up (once) after the
   // answer timeout, while the newest tick is still answered.
-  h.mcu.answer_sensors = false;
+  h.mcu.lose_sensors = true;
   h.core.on_sensor_frame(frame(2), h.now);
-  h.run(15000);  // tick 2 reached the MCU (10 ms) and was swallowed
-  h.mcu.answer_sensors = true;
+  h.run(15000);  // tick 2 was lost on the line (10 ms)
+  h.mcu.lose_sensors = false;
   h.core.on_sensor_frame(frame(3), h.now);
   h.run(100000);
   ASSERT_EQ(h.cmds.size(), 3u);
@@ -480,13 +490,23 @@ TEST(HilAdapterCore, LockstepWaitsForEveryAnswerInEmulatedTimeOnly) {
   EXPECT_EQ(st.tx_sensor, 2);
 
   h.delay_us = 1000;
-  h.mcu.reset(HIL_RESET_WATCHDOG);  // SENSOR 2 is lost to the reset
+  h.run(3100000);  // what is still on the stalled line arrives
+  h.reset_mcu(HIL_RESET_WATCHDOG);  // SENSOR 2 meets an MCU back at its defaults
   h.core.on_sensor_frame(frame(2), h.now);
-  h.mcu_says(h.mcu.boot_frame());
   h.run(50000);
   EXPECT_EQ(h.core.state(), LinkState::Running);
   ASSERT_EQ(h.cmds.size(), 3u) << "the tick lost to the reset was not sent again";
   EXPECT_EQ(h.cmds[2].tick, 2);
+  // Computed with the scenario's parameters on a fresh run (APPLY restarts
+  // the controller), never with the defaults the MCU woke up with.
+  const wf_params_t p = test_config().params;
+  wf_state_t fresh;
+  wf_init(&fresh, &p);
+  const wf_input_t in = echorig::to_core_input(frame(2));
+  wf_output_t want;
+  wf_step(&fresh, &p, &in, &want);
+  EXPECT_EQ(h.cmds[2].cmd.left_pulse_us, want.left_pulse_us);
+  EXPECT_EQ(h.cmds[2].cmd.right_pulse_us, want.right_pulse_us);
   st = h.core.stats();
   EXPECT_EQ(st.no_answer, 0);
   EXPECT_EQ(st.params_loads, 2);

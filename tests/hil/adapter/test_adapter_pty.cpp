@@ -1,6 +1,6 @@
 // echorig-hil as a process over pseudo-terminals (label integration): the
-// test is the sim (LCM) on one side and a fake MCU (real codec + real control
-// core) on the pty master on the other. Ticks relayed bit-exactly; the device
+// test is the sim (LCM) on one side and the firmware (fw_app on the fake
+// board, FirmwarePeer) on the pty master on the other. Ticks relayed bit-exactly; the device
 // missing at start, unplugged mid-run, an MCU reset; a 1 % faulty line.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -27,7 +27,7 @@
 
 namespace lb = echorig::lcm_bridge;
 using hiltest::Child;
-using hiltest::FakeMcuPeer;
+using hiltest::FirmwarePeer;
 using hiltest::FaultSpec;
 using hiltest::PtyPair;
 using hiltest::TempDir;
@@ -129,14 +129,14 @@ std::vector<wf_output_t> expected_outputs(int64_t n) {
 TEST(HilAdapterPty, RelaysEveryTickBitExactlyAndExitsOnRunFinished) {
   TempDir dir;
   PtyPair pty;
-  FakeMcuPeer mcu(pty.master());
+  FirmwarePeer mcu(pty.master());
   const std::string url = hiltest::pick_lcm_url(0);
   Bus bus(url);
   bus.port = pty.slave_path();
   Child hil(adapter_argv(pty.slave_path(), url), dir.file("hil.log"));
   ASSERT_TRUE(bus.spin_until([&] { return bus.running(); }, 10.0)) << hil.log();
   ASSERT_FALSE(bus.boots.empty());
-  EXPECT_EQ(bus.boots[0].fw_major, 9);
+  EXPECT_EQ(bus.boots[0].fw_major, static_cast<int32_t>(FW_VERSION_MAJOR));
 
   const int64_t n = 100;
   std::vector<wf_output_t> want = expected_outputs(n);
@@ -147,8 +147,8 @@ TEST(HilAdapterPty, RelaysEveryTickBitExactlyAndExitsOnRunFinished) {
     ASSERT_EQ(c.left_pulse_us, want[static_cast<size_t>(k)].left_pulse_us) << "tick " << k;
     ASSERT_EQ(c.right_pulse_us, want[static_cast<size_t>(k)].right_pulse_us) << "tick " << k;
   }
-  mcu.with_mcu([&](hiltest::FakeMcu& m) {
-    EXPECT_EQ(m.steps, static_cast<uint32_t>(n));
+  mcu.with_mcu([&](hiltest::FirmwareMcu& m) {
+    EXPECT_EQ(m.steps(), static_cast<uint32_t>(n));
     EXPECT_TRUE(hiltest::same(m.params(), echorig::to_core_params(echorig::default_scenario())));
   });
   bus.spin(0.25);
@@ -182,7 +182,7 @@ TEST(HilAdapterPty, SurvivesMissingDeviceUnplugAndMcuReset) {
   EXPECT_NE(hil.log().find("cannot open"), std::string::npos) << hil.log();
   auto pty = std::make_unique<PtyPair>();
   ASSERT_EQ(::symlink(pty->slave_path().c_str(), link.c_str()), 0);
-  auto mcu = std::make_unique<FakeMcuPeer>(pty->master());
+  auto mcu = std::make_unique<FirmwarePeer>(pty->master());
   ASSERT_TRUE(bus.spin_until([&] { return bus.running(); }, 10.0)) << hil.log();
   int64_t k = 0;
   for (; k < 10; ++k) ASSERT_TRUE(bus.tick(k)) << hil.log();
@@ -197,7 +197,7 @@ TEST(HilAdapterPty, SurvivesMissingDeviceUnplugAndMcuReset) {
   bus.spin(0.3);
   pty = std::make_unique<PtyPair>();
   ASSERT_EQ(::symlink(pty->slave_path().c_str(), link.c_str()), 0);
-  mcu = std::make_unique<FakeMcuPeer>(pty->master());  // powered up again
+  mcu = std::make_unique<FirmwarePeer>(pty->master());  // powered up again
   ASSERT_TRUE(bus.spin_until([&] { return bus.running(); }, 10.0)) << hil.log();
   for (int i = 0; i < 10; ++i, ++k) ASSERT_TRUE(bus.tick(k)) << hil.log();
 
@@ -213,7 +213,7 @@ TEST(HilAdapterPty, SurvivesMissingDeviceUnplugAndMcuReset) {
   ASSERT_TRUE(bus.spin_until([&] { return bus.running() && bus.stats.back().params_loads >= 3; },
                              5.0));
   for (int i = 0; i < 10; ++i, ++k) ASSERT_TRUE(bus.tick(k)) << hil.log();
-  mcu->with_mcu([&](hiltest::FakeMcu& m) {
+  mcu->with_mcu([&](hiltest::FirmwareMcu& m) {
     EXPECT_TRUE(m.params_set());
     EXPECT_TRUE(hiltest::same(m.params(), echorig::to_core_params(echorig::default_scenario())));
   });
@@ -241,7 +241,7 @@ TEST(HilAdapterPty, OnePercentFaultyLineStillAnswersAndNeverForwardsGarbage) {
   f.drop = 0.005;
   f.corrupt = 0.005;
   f.seed = 2026;
-  FakeMcuPeer mcu(pty.master(), f);
+  FirmwarePeer mcu(pty.master(), f);
   const std::string url = hiltest::pick_lcm_url(2);
   Bus bus(url);
   bus.port = pty.slave_path();
@@ -255,7 +255,7 @@ TEST(HilAdapterPty, OnePercentFaultyLineStillAnswersAndNeverForwardsGarbage) {
   // Every WHEEL_CMD is exactly what the MCU computed for that tick.
   std::vector<wf_output_t> outs;
   std::vector<uint32_t> ticks;
-  mcu.with_mcu([&](hiltest::FakeMcu& m) {
+  mcu.with_mcu([&](hiltest::FirmwareMcu& m) {
     outs = m.outputs;
     ticks = m.output_ticks;
   });
