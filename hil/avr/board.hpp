@@ -11,6 +11,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,11 @@ struct ElfInfo {
 /// the .signature section, other AVR architectures than avr5, and flash
 /// images larger than 16 KB. Returns an error message ("" = accepted).
 std::string check_firmware(const std::string& path, ElfInfo* info);
+
+/// Data-space address of the firmware variable `name` (a static one may
+/// carry a compiler suffix, "name.lto_priv.0"), from the ELF's symbol
+/// table; nullopt when there is none. For tests that read firmware RAM.
+std::optional<uint16_t> find_data_symbol(const std::string& elf_path, const std::string& name);
 
 /// Measured state of one pin (all times in emulated CPU cycles/us).
 struct PinChannel {
@@ -114,6 +120,10 @@ class Board {
   uint64_t uart0_cycles_per_frame() const;
   /// The data-space byte at `addr` (registers, SRAM), for tests.
   uint8_t peek(uint16_t addr) const;
+  /// An I/O register as the firmware would read it now: through the
+  /// peripheral's read hook (simavr computes e.g. TCNTn lazily), so only for
+  /// registers whose read has no side effect (not UDRn).
+  uint8_t read_io(uint16_t addr);
   avr_t* raw() { return avr_; }
 
   const std::vector<PinChannel>& pins() const { return pins_; }
