@@ -29,7 +29,7 @@
 #include "echorig/control/core_io.hpp"
 #include "echorig/bridge/codec.hpp"
 #include "echorig/sim/sim_node.hpp"
-#include "echorig/lcm_bridge.hpp"
+#include "lcm_bridge.hpp"
 
 #if defined(__GNUC__)
 #pragma GCC diagnostic push
