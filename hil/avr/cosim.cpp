@@ -128,6 +128,15 @@ void CoSim::hook_pins() {
 uint64_t CoSim::cycle() const { return board_->cycle(); }
 uint8_t CoSim::peek(uint16_t addr) const { return board_->peek(addr); }
 
+// simavr's UART takes any byte whatever its baud rate; a real receiver at
+// another rate reads garbage. Within the ATmega162 datasheet's recommended
+// receiver error for 8N1 (2 %) the byte is received, else it is lost.
+bool CoSim::uart1_matches_compass() const {
+  const double fw = static_cast<double>(uart1_cycles_per_frame());
+  const double dev = static_cast<double>(tx_.frame_cycles());
+  return fw > 0.0 && std::fabs(fw - dev) <= 0.02 * dev;
+}
+
 uint64_t CoSim::uart1_cycles_per_frame() const {
   uint64_t f = 0;
   echorig_m162_uart_timing(board_->raw(), 1, &f, nullptr);
@@ -228,10 +237,8 @@ void CoSim::arm() {
   if (armed_) avr_cycle_timer_register(avr, t > avr->cycle ? t - avr->cycle : 1, &Glue::timer, this);
 }
 
-uint64_t CoSim::dispatch(uint64_t now) {
+void CoSim::drive_devices(uint64_t now) {
   avr_t* avr = board_->raw();
-  in_dispatch_ = true;
-  if (pending_ping_ && pending_ping_cycle_ <= now) fire_pending_pings(now);
   for (int i = 0; i < kSonars; ++i) {
     Srf05& s = *srf_[static_cast<size_t>(i)];
     for (auto e = s.next_edge(); e && e->cycle <= now; e = s.next_edge()) {
@@ -251,9 +258,18 @@ uint64_t CoSim::dispatch(uint64_t now) {
   }
   avr_irq_t* u1 = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('1'), UART_IRQ_INPUT);
   for (auto b = tx_.next_byte(); b && b->cycle <= now; b = tx_.next_byte()) {
-    avr_raise_irq(u1, b->value);
+    if (uart1_matches_compass())
+      avr_raise_irq(u1, b->value);
+    else
+      ++compass_garbled_;
     tx_.pop_byte();
   }
+}
+
+uint64_t CoSim::dispatch(uint64_t now) {
+  in_dispatch_ = true;
+  if (pending_ping_ && pending_ping_cycle_ <= now) fire_pending_pings(now);
+  drive_devices(now);
   in_dispatch_ = false;
   const uint64_t t = next_event();
   armed_ = t != UINT64_MAX;
