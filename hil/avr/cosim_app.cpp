@@ -1,6 +1,8 @@
 // echorig-cosim: command line and program (see cosim_app.hpp).
 #include "cosim_app.hpp"
 
+#include "echorig/cli.hpp"
+
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -26,6 +28,7 @@ void add_flags(CLI::App& app, CosimOptions& o, std::string& scenario, std::strin
   app.add_option("--out", o.out_dir, "write summary.json, trajectory.csv, trajectory.svg here");
   app.add_option("--lcm-url", o.lcm_url, "also publish the run's messages on this LCM URL");
   app.add_option("--run-id", o.run_id, "run id the published messages carry (> 0)")
+      ->check(CLI::Validator(echorig::cli::check_run_id, "ID", "run id"))
       ->check(CLI::Range(int64_t{1}, INT64_MAX));
   app.add_option("--compass-sentence", sentence, "HDG|HDM|HDT: the compass's NMEA sentence (default HDG)")
       ->check(CLI::IsMember({"HDG", "HDM", "HDT"}));

@@ -6,7 +6,9 @@
 
 #include <signal.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -73,6 +75,18 @@ inline std::string check_lcm_url(const std::string& url) {
   if (provider != "udpm" && provider != "tcpq" && provider != "memq" && provider != "file")
     return "--lcm-url: unknown LCM provider \"" + provider +
            "\" (expected udpm, tcpq, memq or file)";
+  return {};
+}
+
+// Checks a --run-id value: a nonzero decimal 64-bit integer (CLI11 alone
+// would saturate one that does not fit). Returns an error message or "".
+inline std::string check_run_id(const std::string& v) {
+  int64_t id = 0;
+  const char* end = v.data() + v.size();
+  const auto r = std::from_chars(v.data(), end, id);
+  if (v.empty() || r.ec != std::errc() || r.ptr != end)
+    return "must be a decimal 64-bit integer, got \"" + v.substr(0, 40) + "\"";
+  if (id == 0) return "must not be 0";
   return {};
 }
 

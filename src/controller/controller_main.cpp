@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", url_flag, "LCM URL (default: env LCM_DEFAULT_URL, else " +
                                             std::string(bridge::kDefaultLcmUrl) + ")")
       ->check(CLI::Validator(check_url, "URL", "LCM URL"));
-  app.add_option("--run-id", run_id, "follow this run only (default: the first one seen)");
+  app.add_option("--run-id", run_id, "follow this run only (default: the first one seen)")
+      ->check(CLI::Validator(cli::check_run_id, "ID", "run id"));
   app.add_flag("-q,--quiet", quiet, "no informational output (warnings and errors only)");
   try {
     app.parse(argc, argv);

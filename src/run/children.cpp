@@ -22,7 +22,7 @@ const ProgramRow kPrograms[] = {
     {Program::Sim, "echorig-sim", "ECHORIG_SIM_BIN", "../sim/echorig-sim", true},
     {Program::Controller, "echorig-controller", "ECHORIG_CONTROLLER_BIN",
      "../controller/echorig-controller", true},
-    {Program::Hil, "echorig-hil", "ECHORIG_HIL_BIN", "../../hil/adapter/echorig-hil", false},
+    {Program::Hil, "echorig-hil", "ECHORIG_HIL_BIN", "../../hil/adapter/echorig-hil", true},
     {Program::Avr, "echorig-avr", "ECHORIG_AVR_BIN", "../../hil/avr/echorig-avr", false},
     {Program::Cosim, "echorig-cosim", "ECHORIG_COSIM_BIN", "../../hil/avr/echorig-cosim", true},
 };

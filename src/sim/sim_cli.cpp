@@ -53,9 +53,7 @@ void add_sim_flags(CLI::App& app, SimOptions& o) {
   app.add_option("--state-csv", o.state_csv, "write one robot-state row per control tick");
   app.add_option("--run-id", o.run_id,
                  "the run id stamped into every message (nonzero; default: random)")
-      ->check(CLI::Validator(
-          [](const std::string& v) { return v == "0" ? "must not be 0" : std::string(); },
-          "ID", "run id"));
+      ->check(CLI::Validator(cli::check_run_id, "ID", "run id"));
   app.add_option("--lockstep-give-up", o.give_up_s,
                  "lockstep: end the run as failed after S s of wall time without the "
                  "awaited WHEEL_CMD (0 = never)")

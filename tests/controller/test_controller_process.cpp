@@ -365,6 +365,11 @@ TEST(ControllerProcess, ExitsZeroOnSigterm) {
 TEST(ControllerProcess, BadInputExitsTwo) {
   Fixture fx;
   ASSERT_FALSE(fx.dir.path().empty());
+  for (const char* id : {"0", "99999999999999999999", "run-7"}) {
+    Child c({"--run-id", id}, fx.err_path());
+    EXPECT_EQ(c.wait_exit(5.0), 2) << "--run-id " << id;
+    EXPECT_NE(read_file(fx.err_path()).find("--run-id"), std::string::npos);
+  }
   {
     Child c({"--no-such-flag"}, fx.err_path());
     EXPECT_EQ(c.wait_exit(5.0), 2);

@@ -320,6 +320,11 @@ TEST(SimProcess, BadFlagsExitTwoAndHelpExitsZero) {
     EXPECT_EQ(sim.wait(10.0), 2) << "--duration \"" << d << "\"";
     EXPECT_NE(sim.stderr_text().find("--duration"), std::string::npos) << sim.stderr_text();
   }
+  for (const char* id : {"0", "99999999999999999999", "12x", ""}) {
+    SimProcess sim(dir, {"--run-id", id, "--lcm-url", url_for(port)});
+    EXPECT_EQ(sim.wait(10.0), 2) << "--run-id \"" << id << "\"";
+    EXPECT_NE(sim.stderr_text().find("--run-id"), std::string::npos) << sim.stderr_text();
+  }
   for (const char* u : {"bogus://x", "no-provider"}) {
     SimProcess sim(dir, {"--lcm-url", u});
     EXPECT_EQ(sim.wait(10.0), 2) << u;

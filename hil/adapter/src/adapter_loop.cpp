@@ -54,7 +54,8 @@ int64_t wall_us() {
 class Adapter {
  public:
   Adapter(const AdapterOptions& o, AdapterConfig cfg, const std::string& url)
-      : opt_(o), core_(std::move(cfg)), lcm_(url) {}
+      : opt_(o), core_(std::move(cfg)), following_(o.run_id != 0), run_id_(o.run_id),
+        lcm_(url) {}
 
   bool lcm_good() { return lcm_.good(); }
 
@@ -292,7 +293,8 @@ class Adapter {
     }
   }
 
-  // Follows one run: the first one whose sensors arrive; others are ignored.
+  // Follows one run: --run-id, or the first one whose sensors arrive; others
+  // are ignored.
   bool ours(int64_t id) {
     if (!following_) {
       following_ = true;
@@ -360,7 +362,7 @@ class Adapter {
 
   AdapterOptions opt_;
   AdapterCore core_;
-  bool following_ = false;  // run_id_ is the run of the first sensors seen
+  bool following_ = false;  // run_id_ is --run-id, or the run of the first sensors seen
   int64_t run_id_ = 0;
   uint64_t other_runs_ = 0;
   std::optional<echorig::SensorFrame> last_frame_;  // the last complete tick

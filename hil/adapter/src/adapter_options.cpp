@@ -1,6 +1,8 @@
 // echorig-hil: command-line parsing with CLI11 (see adapter_options.hpp).
 #include "echorig/hil/adapter_options.hpp"
 
+#include "echorig/cli.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -99,6 +101,10 @@ void add_flags(CLI::App& app, AdapterOptions& o, Flags& f) {
                "its time advances only with the frames sent to it, so every frame is sent "
                "once and its answer waited for as long as it takes (no re-sends, no tick "
                "given up on the wall clock)");
+  app.add_option("--run-id", o.run_id,
+                 "follow this run only (default: the first run whose sensors arrive); "
+                 "messages of other runs are ignored and counted")
+      ->type_name("ID")->check(CLI::Validator(echorig::cli::check_run_id, "ID", "run id"));
   app.add_flag("--quiet", o.quiet, "only warnings and errors on stderr");
 }
 

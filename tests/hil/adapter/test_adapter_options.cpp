@@ -33,6 +33,7 @@ TEST(HilAdapterOptions, PortAloneGivesTheDefaults) {
   EXPECT_FALSE(r.options.quiet);
   EXPECT_FALSE(r.options.lockstep);
   EXPECT_EQ(r.options.scenario_path, "");
+  EXPECT_EQ(r.options.run_id, 0);
 }
 
 TEST(HilAdapterOptions, EveryFlag) {
@@ -49,9 +50,10 @@ TEST(HilAdapterOptions, EveryFlag) {
   EXPECT_DOUBLE_EQ(o.answer_timeout_s, 0.05);
   EXPECT_TRUE(o.quiet);
   EXPECT_EQ(o.scenario_path, "s.yaml");
-  const auto l = parse({"--port", "/tmp/pty", "--lockstep"});
+  const auto l = parse({"--port", "/tmp/pty", "--lockstep", "--run-id", "-8070450532247928832"});
   ASSERT_EQ(l.action, AdapterAction::Run) << l.error;
   EXPECT_TRUE(l.options.lockstep);
+  EXPECT_EQ(l.options.run_id, -8070450532247928832LL);
 }
 
 TEST(HilAdapterOptions, Help) {
@@ -85,6 +87,8 @@ TEST(HilAdapterOptions, EveryBadFlagIsNamed) {
       {{"--port", "/dev/x", "--port=/dev/y"}, "--port"},
       {{"--port", "/dev/x", "--lockstep", "--answer-timeout", "0.1"}, "--answer-timeout"},
       {{"--port", "/dev/x", "--verbose"}, "--verbose"},
+      {{"--port", "/dev/x", "--run-id", "seven"}, "--run-id"},
+      {{"--port", "/dev/x", "--run-id", "99999999999999999999"}, "--run-id"},
       {{"--port", "/dev/x", "a.yaml", "b.yaml"}, "b.yaml"},
   };
   for (const auto& c : cases) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdio>
+#include <cstdint>
 #include <string>
 
 namespace echorig {
@@ -20,6 +21,7 @@ struct AdapterOptions {
   bool quiet = false;             ///< --quiet: only warnings and errors
   bool lockstep = false;          ///< --lockstep: the device is an emulated board in lockstep
   std::string scenario_path;      ///< SCENARIO.yaml; "" = the built-in scenario
+  int64_t run_id = 0;             ///< --run-id: the run to follow; 0 = the first one seen
 };
 
 /// What the command line asks for.
