@@ -114,6 +114,16 @@ sensors:
     noise_frac: 0.02
     groups: [[0, 1], [2, 3], [4, 5]]
     ping_interval_s: 0.06
+    model: echo
+    beam_deg: 50
+    specular_max_deg: 25
+    plane_range_m: 3.5
+    corner_gain: 0.8
+    corner_tolerance_deg: 20
+    edge_range_m: 0.7
+    edge_visibility_deg: 45
+    echo_delay_us: 650
+    crosstalk: false
   compass: {resolution_deg: 0.5, noise_deg: 0.2, bias_deg: 1.5, hard_iron_deg: 2,
             hard_iron_phase_deg: 30, rate_hz: 5}
 servos:
@@ -123,7 +133,9 @@ servos:
 controller: {target_heading_deg: 10, wall_side: left, safe_D: 0.3, d: 0.12, kp1: 0.6,
              kd1: 0.2, kp2: 0.3, kd2: 0.05, step1_v1: 1.1, step1_v2: 0, step2_v1: 0.5,
              step2_v2: 0.25, step3_v1: 1.4, v2_limit: 0.9, leave_window_deg: 3,
-             sensor_timeout_s: 0.7}
+             sensor_timeout_s: 0.7, gate_margin: 0.15, align_fallback_deg: 120,
+             blind_v2: 0.2, front_guard: 0.1, max_hits: 4, goal: point,
+             goal_tolerance: 0.03, turn_v2: 0.5}
 sim: {physics_dt: 0.002, control_period: 0.2, duration: 60, seed: 7, mode: realtime,
       command_timeout_s: 0.5, stop_at_target: false}
 )");
@@ -160,6 +172,24 @@ sim: {physics_dt: 0.002, control_period: 0.2, duration: 60, seed: 7, mode: realt
   EXPECT_EQ(s.controller.wall_side, WallSide::Left);
   EXPECT_DOUBLE_EQ(s.controller.sensor_timeout_s, 0.7);
   EXPECT_DOUBLE_EQ(s.controller.step2_v2, 0.25);
+  EXPECT_EQ(s.sonar.model, SonarModel::Echo);
+  EXPECT_DOUBLE_EQ(s.sonar.beam_deg, 50);
+  EXPECT_DOUBLE_EQ(s.sonar.specular_max_deg, 25);
+  EXPECT_DOUBLE_EQ(s.sonar.plane_range_m, 3.5);
+  EXPECT_DOUBLE_EQ(s.sonar.corner_gain, 0.8);
+  EXPECT_DOUBLE_EQ(s.sonar.corner_tolerance_deg, 20);
+  EXPECT_DOUBLE_EQ(s.sonar.edge_range_m, 0.7);
+  EXPECT_DOUBLE_EQ(s.sonar.edge_visibility_deg, 45);
+  EXPECT_DOUBLE_EQ(s.sonar.echo_delay_us, 650);
+  EXPECT_FALSE(s.sonar.crosstalk);
+  EXPECT_DOUBLE_EQ(s.controller.gate_margin, 0.15);
+  EXPECT_DOUBLE_EQ(s.controller.align_fallback_deg, 120);
+  EXPECT_DOUBLE_EQ(s.controller.blind_v2, 0.2);
+  EXPECT_DOUBLE_EQ(s.controller.front_guard, 0.1);
+  EXPECT_EQ(s.controller.max_hits, 4);
+  EXPECT_EQ(s.controller.goal, Goal::Point);
+  EXPECT_DOUBLE_EQ(s.controller.goal_tolerance, 0.03);
+  EXPECT_DOUBLE_EQ(s.controller.turn_v2, 0.5);
   EXPECT_EQ(s.sim.mode, SimMode::Realtime);
   EXPECT_EQ(s.sim.seed, 7u);
   EXPECT_FALSE(s.sim.stop_at_target);
