@@ -29,13 +29,18 @@
 #error "wf_approach's ramp assumes WF_PF_RAMP_MM == 256"
 #endif
 
+/* Kept out of its callers (the comment at each use says why). */
+#if defined(__GNUC__)
+#define WF_NOINLINE __attribute__((noinline))
+#else
+#define WF_NOINLINE
+#endif
+
 /* ------------------------------------------------------------ integer math */
 
 /* Not inlined: called from many places, a call is smaller than a 32-bit
  * compare pair (flash is what the ATmega162 lacks). */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static int32_t wf_clamp32(int32_t x, int32_t lo, int32_t hi) {
   if (x < lo) return lo;
   if (x > hi) return hi;
@@ -104,9 +109,7 @@ static uint32_t wf_mul16(uint16_t a, uint16_t b) {
               (uint8_t)((uint8_t)((x) >> 8) >> ((s) - 8))))
 
 /* (uint16_t)((a * b) >> 15): a Q15 product. */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static uint16_t wf_mul_q15(uint16_t a, uint16_t b) {
   uint32_t x = wf_mul16(a, b);
   return WF_BITS(x, 15);
@@ -130,9 +133,7 @@ static int32_t wf_round_div8(int32_t num) {
  * 32-bit arithmetic (16x16 partial products), identical on every target.
  * Not inlined: its callers' fast paths would otherwise save all the
  * registers this general path needs on every call. */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static int32_t wf_mul_q16(int32_t a, int32_t b) {
   uint32_t ua, ub, r, t;
   uint16_t ah, al, bh, bl; /* 16-bit halves: 16x16->32 products on the AVR */
@@ -176,27 +177,36 @@ static int32_t wf_mul_q16(int32_t a, int32_t b) {
 
 /* wf_pd_term's general case; not inlined (its registers would be saved
  * on every call of the fast path). */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static int32_t wf_pd_term_any(int32_t k, int32_t x) { return wf_mul_q16(k, x * 100); }
 
+/* round(k * |x| * 100 / 65536) for k < 2^16, |x| < 2^15: the two partial
+ * products of wf_mul_q16(k, x * 100) that are not zero, without its
+ * saturation (never reached); the caller puts the sign back. 16-bit
+ * arguments: nothing here outlives a product but the two halves. */
+static uint32_t wf_pd_mag(uint16_t k, uint16_t ax) {
+  uint32_t m = wf_mul16(ax, 100u);
+  uint32_t r = (wf_mul16(k, (uint16_t)m) + 0x8000u) >> 16;
+  return r + wf_mul16(k, (uint16_t)(m >> 16));
+}
+
 /* wf_mul_q16(k, x * 100): Eq. 8's term (gains are rad/s per cm, e in mm,
- * v2 in mrad/s). For 0 <= k < 2^16 and |x| < 2^15 (every checked gain
- * below 1.0 and every e of checked params) the two partial products of
- * wf_mul_q16 that are not zero, without its saturation (never reached). */
+ * v2 in mrad/s); for 0 <= k < 2^16 and |x| < 2^15 (every checked gain
+ * below 1.0 and every e of checked params) through wf_pd_mag. */
 static int32_t wf_pd_term(int32_t k, int32_t x) {
-  uint16_t kk, ax;
-  uint8_t neg;
-  uint32_t m, r;
   if ((uint32_t)k >= 0x10000u || x <= -32768 || x >= 32768) return wf_pd_term_any(k, x);
-  kk = (uint16_t)k;
-  neg = (uint8_t)(x < 0);
-  ax = (uint16_t)(neg ? -x : x);
-  m = wf_mul16(ax, 100u);
-  r = (wf_mul16(kk, (uint16_t)m) + 0x8000u) >> 16;
-  r += wf_mul16(kk, (uint16_t)(m >> 16));
-  return neg ? -(int32_t)r : (int32_t)r;
+  if (x < 0) return -(int32_t)wf_pd_mag((uint16_t)k, (uint16_t)-x);
+  return (int32_t)wf_pd_mag((uint16_t)k, (uint16_t)x);
+}
+
+/* wf_angle_diff for a state or parameter changed by hand (32 bits; not
+ * inlined, so the 16-bit path saves no registers for it). */
+WF_NOINLINE static int16_t wf_angle_diff_any(uint16_t a, uint16_t b) {
+  int32_t w = (int32_t)a - (int32_t)b;
+  if (w <= -3600 || w >= 3600) w %= 3600;
+  if (w > 1800) w -= 3600;
+  if (w <= -1800) w += 3600;
+  return (int16_t)w;
 }
 
 /* Signed angle a - b wrapped to (-1800, 1800] ddeg. a, b are 0..3599 in
@@ -204,13 +214,7 @@ static int32_t wf_pd_term(int32_t k, int32_t x) {
  * parameter changed by hand) takes the 32-bit path the old core took. */
 static int16_t wf_angle_diff(uint16_t a, uint16_t b) {
   int16_t d;
-  if (a >= 3600u || b >= 3600u) {
-    int32_t w = (int32_t)a - (int32_t)b;
-    if (w <= -3600 || w >= 3600) w %= 3600;
-    if (w > 1800) w -= 3600;
-    if (w <= -1800) w += 3600;
-    return (int16_t)w;
-  }
+  if (a >= 3600u || b >= 3600u) return wf_angle_diff_any(a, b);
   d = (int16_t)((int16_t)a - (int16_t)b);
   if (d > 1800) d = (int16_t)(d - 3600);
   if (d <= -1800) d = (int16_t)(d + 3600);
@@ -269,6 +273,25 @@ static void wf_sincos(uint16_t az, int16_t *east, int16_t *north) {
   }
 }
 
+/* floor(mn * 2^14 / mx) for mn <= mx <= 32768, mx >= 1 (the udiv of
+ * (mn << 14) by mx): the quotient is below 2^15, so its top bit is 0 and
+ * 15 restoring steps remain, on a remainder below mx <= 2^15 that never
+ * carries out of 16 bits. */
+static uint16_t wf_ratio_q14(uint16_t mn, uint16_t mx) {
+  uint16_t r = (uint16_t)(mn >> 1), q = (uint16_t)(mn << 15); /* (mn << 14) << 1 */
+  uint8_t k = 15;
+  do {
+    r = (uint16_t)(r << 1);
+    if (q & 0x8000u) r |= 1u;
+    q = (uint16_t)(q << 1);
+    if (r >= mx) {
+      r = (uint16_t)(r - mx);
+      q |= 1u;
+    }
+  } while (--k);
+  return q;
+}
+
 /* Azimuth (ddeg, clockwise from north) of the vector (east dx, north dy),
  * |dx|, |dy| <= 32767, not both 0. atan on the octant's ratio t in [0, 1]:
  * pi/4 t + t (1 - t)(0.2447 + 0.0663 t), |error| < 0.09 deg; one division. */
@@ -277,7 +300,7 @@ static uint16_t wf_bearing(int16_t dx, int16_t dy) {
   uint16_t mn = ax < ay ? ax : ay, mx = ax < ay ? ay : ax, t, u, w, a;
   uint32_t x;
   if (mx == 0u) return 0;
-  t = (uint16_t)wf_udiv((uint32_t)mn << 14, mx); /* Q14, 0..16384 */
+  t = wf_ratio_q14(mn, mx); /* Q14, 0..16384 */
   x = wf_mul16(t, (uint16_t)(16384u - t));
   u = WF_BITS(x, 14); /* t (1 - t) */
   x = wf_mul16(2431u, t);
@@ -427,12 +450,21 @@ void wf_output_stop(wf_output_t *out) {
   out->v2_mrad_s = 0;
 }
 
-/* floor(n / d) for a quotient below 256 (n < 256 d) and d <= 32768: the
- * restoring division of wf_udiv, 8 steps on a 16-bit remainder that stays
- * below d (so its shift never carries out). */
-static uint8_t wf_udiv8(uint32_t n, uint16_t d) {
+/* floor(n / d) for a quotient q <= m < 256 (n < 256 d) and d <= 32768:
+ * the restoring division of wf_udiv on a 16-bit remainder that stays below
+ * d (so its shift never carries out); the leading zero bits of m are
+ * quotient bits 0, shifted in without a compare. */
+static uint8_t wf_udiv8(uint32_t n, uint16_t d, uint8_t m) {
   uint16_t r = (uint16_t)(n >> 8); /* < d */
   uint8_t b = (uint8_t)n, k = 8;
+  if (m == 0u) return 0;
+  while (!(m & 0x80u)) {
+    m = (uint8_t)(m << 1);
+    r = (uint16_t)(r << 1);
+    if (b & 0x80u) r |= 1u;
+    b = (uint8_t)(b << 1);
+    --k;
+  }
   do {
     r = (uint16_t)(r << 1);
     if (b & 0x80u) r |= 1u;
@@ -478,7 +510,7 @@ static uint16_t wf_curve_pulse(const wf_curve_t *c, int32_t w32) {
   den = (uint16_t)((uint16_t)kk[0] - (uint16_t)kk[-1]);
   dp = (uint16_t)(p1 >= p0 ? p1 - p0 : p0 - p1);
   n = wf_mul16(a, dp) + (den >> 1);
-  q = dp < 256u && den <= 0x8000u ? wf_udiv8(n, den) : (uint16_t)wf_udiv(n, den);
+  q = dp < 256u && den <= 0x8000u ? wf_udiv8(n, den, (uint8_t)dp) : (uint16_t)wf_udiv(n, den);
   return (uint16_t)(p1 >= p0 ? p0 + q : p0 - q);
 }
 
@@ -501,13 +533,6 @@ static uint32_t wf_wheel_term(const wf_state_t *s, const wf_params_t *p, uint16_
   return q;
 }
 
-/* Wheel speeds (mrad/s, forward positive) -> out. */
-static void wf_wheels(const wf_params_t *p, int32_t left, int32_t right, uint8_t step,
-                      wf_output_t *out) {
-  out->left_pulse_us = wf_curve_pulse(&p->left, left);
-  out->right_pulse_us = wf_curve_pulse(&p->right, right);
-  out->step = step;
-}
 
 /* (v1, v2) -> wheel speeds (Eqs. 4, 5) -> pulses. v2 yaw rate (positive =
  * counter-clockwise = left turn), mrad/s. Obstacle on the right (the paper):
@@ -520,23 +545,26 @@ static void wf_wheels(const wf_params_t *p, int32_t left, int32_t right, uint8_t
 #define WF_CENTRE 0x80u
 static void wf_drive(const wf_state_t *s, const wf_params_t *p, int32_t v1, int32_t v2,
                      uint8_t step, wf_output_t *out) {
-  int32_t other;
+  int32_t other, left, right;
   if (v1 < -10000) v1 = -10000; /* inline: a call passes three int32 */
   if (v1 > 10000) v1 = 10000;
   if (v2 < -10000) v2 = -10000;
   if (v2 > 10000) v2 = 10000;
   other = (int32_t)wf_wheel_term(s, p, (uint16_t)(v2 < 0 ? -v2 : v2));
+  if (step & WF_CENTRE) other = (int32_t)((uint32_t)other >> 1);
+  if (v2 < 0) other = -other;
+  left = right = v1; /* wheel speeds (mrad/s, forward positive) */
   if (step & WF_CENTRE) {
-    other = (int32_t)((uint32_t)other >> 1);
-    if (v2 < 0) other = -other;
-    wf_wheels(p, v1 - other, v1 + other, (uint8_t)(step & ~WF_CENTRE), out);
+    left -= other;
+    right += other;
+  } else if (p->wall_side == WF_SIDE_RIGHT) {
+    right += other;
   } else {
-    if (v2 < 0) other = -other;
-    if (p->wall_side == WF_SIDE_RIGHT)
-      wf_wheels(p, v1, v1 + other, step, out);
-    else
-      wf_wheels(p, v1 - other, v1, step, out);
+    left -= other;
   }
+  out->left_pulse_us = wf_curve_pulse(&p->left, left);
+  out->right_pulse_us = wf_curve_pulse(&p->right, right);
+  out->step = (uint8_t)(step & ~WF_CENTRE);
   out->v1_mrad_s = (int16_t)v1;
   out->v2_mrad_s = (int16_t)v2;
 }
@@ -551,6 +579,14 @@ static void wf_stop_in_step(uint8_t step, wf_output_t *out) {
 
 /* ------------------------------------------------------------ sensors */
 
+/* wf_range_mm by division (small sonar scales; not inlined, so the usual
+ * path saves no registers for it). */
+WF_NOINLINE static uint16_t wf_range_mm_div(uint16_t echo, uint16_t c) {
+  uint32_t n = ((uint32_t)echo << 3) + ((uint32_t)echo << 1) + (uint32_t)(c >> 1);
+  n = wf_udiv(n, c);
+  return (uint16_t)(n > WF_FAR_MM ? WF_FAR_MM : n);
+}
+
 /* Range in mm of sonar reading `echo` (valid, checked), or WF_NONE16:
  * floor((10 echo + c/2) / c), clamped to WF_FAR_MM. The estimate
  * echo * floor(655360 / c) / 65536 is at most 2 below the quotient (the
@@ -559,15 +595,12 @@ static void wf_stop_in_step(uint8_t step, wf_output_t *out) {
 static uint16_t wf_range_mm(const wf_state_t *s, const wf_params_t *p, uint16_t echo) {
   uint16_t c = p->echo_us_per_cm, q, rem;
   if (echo == WF_NO_ECHO) return WF_NONE16;
-  if (s->mm_recip == 0u) { /* c < 11: not the paper's case */
-    uint32_t n = ((uint32_t)echo << 3) + ((uint32_t)echo << 1) + (uint32_t)(c >> 1);
-    n = wf_udiv(n, c);
-    return (uint16_t)(n > WF_FAR_MM ? WF_FAR_MM : n);
-  }
-  q = (uint16_t)(wf_mul16(echo, s->mm_recip) >> 16);
+  if (s->mm_recip == 0u) return wf_range_mm_div(echo, c); /* c < 11: not the paper's */
   /* the remainder 10 echo + c/2 - q c is below 3 c < 65536: exact in
    * 16-bit arithmetic (mod 2^16) */
-  rem = (uint16_t)((uint16_t)(echo * 10u) + (uint16_t)(c >> 1) - (uint16_t)(q * (unsigned)c));
+  rem = (uint16_t)((uint16_t)(echo * 10u) + (uint16_t)(c >> 1));
+  q = (uint16_t)(wf_mul16(echo, s->mm_recip) >> 16);
+  rem = (uint16_t)(rem - (uint16_t)(q * (unsigned)c));
   while (rem >= c) {
     rem = (uint16_t)(rem - c);
     ++q;
@@ -625,9 +658,7 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
 /* The smallest echo whose range (floor((10 echo + c/2) / c)) is >= mm:
  * range < mm <=> 10 echo + c/2 < mm c <=> echo < ceil((mm c - c/2) / 10).
  * Saturated to 16 bits (then every valid echo is below it). */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static uint16_t wf_echo_for(uint32_t mm, uint16_t c) {
   uint32_t n = (mm * c - (c >> 1) + 9u) / 10u;
   return (uint16_t)(n > 0xFFFFu ? 0xFFFFu : n);
@@ -689,9 +720,7 @@ static int wf_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_
 
 /* x / 1024 truncated toward zero (no implementation-defined shift of a
  * negative number), clamped to +-WF_POINT_MAX_MM. */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static int16_t wf_q10_mm(int32_t x) {
   uint32_t u = x >= 0 ? (uint32_t)x : 0u - (uint32_t)x;
   uint16_t m = u >= ((uint32_t)WF_POINT_MAX_MM + 1u) << 10 ? (uint16_t)WF_POINT_MAX_MM
@@ -703,9 +732,7 @@ static int16_t wf_q10_mm(int32_t x) {
  * |c| <= 16384, wrapping as int32 addition does on every target: on the
  * magnitudes with 16x16-bit products; a negative h c rounds as
  * (8192 - |h c|) >> 14 = -((|h c| + 8191) >> 14). */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 static int32_t wf_pose_add(int32_t acc, int16_t ds, uint16_t h, int16_t c) {
   uint32_t x = wf_mul16(h, (uint16_t)(c < 0 ? -c : c)) + (c < 0 ? 8191u : 8192u);
   uint32_t d = wf_mul16((uint16_t)(ds < 0 ? -ds : ds), WF_BITS(x, 14));
@@ -1030,9 +1057,7 @@ static int wf_arrived(wf_state_t *s, const wf_params_t *p, uint32_t d2, wf_outpu
 /* Not inlined into the caller (link-time optimisation would put it in the
  * firmware's main loop, whose many live values push wf_step's onto the
  * stack). */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
+WF_NOINLINE
 void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_output_t *out) {
   int16_t daz = 0;
   wf_goal_t g; /* point goal only (the area goal never reads it) */
