@@ -11,7 +11,8 @@
  * sbi; cbi right after reset). Nothing else runs during the pulse: no
  * interrupts are enabled and the host sends nothing before the answer.
  *
- * Built with the real firmware's compiler flags (tests/control/CMakeLists.txt)
+ * Built with the real firmware's compiler flags (tests/control/CMakeLists.txt;
+ * bench/hil/loop builds it too, for bench_hil_loop)
  * so wf_step is compiled exactly as in echorig-fw.elf. */
 #include <avr/io.h>
 #include <stddef.h>

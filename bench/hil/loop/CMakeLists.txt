@@ -22,7 +22,8 @@ else()
   set(_fcpu 14745600)
 endif()
 
-# wf_step alone on the AVR: compiled with the real firmware's flags
+# wf_step alone on the AVR: the control tests' firmware (tests/control/wfcore_fw.c,
+# as avr_core.cpp below), compiled with the real firmware's flags
 # (hil/firmware/avr/CMakeLists.txt) so wf_step's code is the same.
 set(_wf_elf ${CMAKE_CURRENT_BINARY_DIR}/wfstep.elf)
 add_custom_command(
@@ -33,10 +34,10 @@ add_custom_command(
           -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
           -I${ECHORIG_SOURCE_DIR}/include -I${ECHORIG_SOURCE_DIR}/hil/protocol/include
           -Wl,--gc-sections -o ${_wf_elf}
-          ${CMAKE_CURRENT_SOURCE_DIR}/wfstep_fw.c
+          ${ECHORIG_SOURCE_DIR}/tests/control/wfcore_fw.c
           ${ECHORIG_SOURCE_DIR}/src/control/wallfollow.c
           ${ECHORIG_SOURCE_DIR}/hil/protocol/src/protocol.c
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wfstep_fw.c
+  DEPENDS ${ECHORIG_SOURCE_DIR}/tests/control/wfcore_fw.c
           ${ECHORIG_SOURCE_DIR}/src/control/wallfollow.c
           ${ECHORIG_SOURCE_DIR}/include/echorig/control/wallfollow.h
           ${ECHORIG_SOURCE_DIR}/hil/protocol/src/protocol.c
