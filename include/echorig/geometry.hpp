@@ -104,9 +104,16 @@ struct ObstacleShape {
   std::vector<Vec2> points;  // outline (closed ring, or the wall polyline)
   Vec2 center;               // circles
   double radius = 0.0;       // circles, m
+  Vec2 bound_center;         // a circle holding the whole obstacle
+  double bound_radius = -1.0;  // m; < 0: none
 };
 ObstacleShape make_obstacle_shape(const Obstacle& o);
 double footprint_distance(const std::array<Vec2, 4>& footprint, const ObstacleShape& shape);
+// The least footprint_distance over `shapes` (kFarDistance for none): the
+// same value, with shapes whose bounding circle is farther than the nearest
+// so far skipped.
+double footprint_distance_min(const std::array<Vec2, 4>& footprint,
+                              const std::vector<ObstacleShape>& shapes);
 
 // Same for the robot at a pose.
 double robot_distance_to_obstacle(double x, double y, double theta_rad,

@@ -135,7 +135,9 @@ bool polygon_is_convex(const std::vector<Vec2>& ring) {
   return sign != 0;
 }
 
-bool point_in_polygon(Vec2 p, const std::vector<Vec2>& ring) {
+namespace {
+template <typename Ring>
+bool point_in_ring(Vec2 p, const Ring& ring) {
   const size_t n = ring.size();
   if (n < 3) return false;
   bool inside = false;
@@ -150,7 +152,8 @@ bool point_in_polygon(Vec2 p, const std::vector<Vec2>& ring) {
   return inside;
 }
 
-double distance_to_ring(Vec2 p, const std::vector<Vec2>& ring) {
+template <typename Ring>
+double ring_distance(Vec2 p, const Ring& ring) {
   const size_t n = ring.size();
   if (n == 0) return kFarDistance;
   if (n == 1) return norm(p - ring[0]);
@@ -159,6 +162,11 @@ double distance_to_ring(Vec2 p, const std::vector<Vec2>& ring) {
     best = std::min(best, dist2_point_segment(p, ring[i], ring[(i + 1) % n]));
   return std::sqrt(best);
 }
+}  // namespace
+
+bool point_in_polygon(Vec2 p, const std::vector<Vec2>& ring) { return point_in_ring(p, ring); }
+
+double distance_to_ring(Vec2 p, const std::vector<Vec2>& ring) { return ring_distance(p, ring); }
 
 double distance_to_polyline(Vec2 p, const std::vector<Vec2>& line) {
   const size_t n = line.size();
@@ -312,35 +320,119 @@ std::array<Vec2, 4> robot_footprint(const Pose2& pose, const RobotConfig& robot)
   return robot_footprint(pose.x, pose.y, deg2rad(pose.heading_deg), robot);
 }
 
+namespace {
+// Smallest circle about the points' mean holding them all.
+template <typename Pts>
+void bound(const Pts& pts, Vec2& c, double& r) {
+  c = {0.0, 0.0};
+  r = 0.0;
+  if (pts.size() == 0) return;
+  for (const Vec2& p : pts) c = c + p;
+  c = (1.0 / static_cast<double>(pts.size())) * c;
+  for (const Vec2& p : pts) r = std::max(r, norm(p - c));
+}
+
+// Gap between the bounding circles; well above rounding, a positive gap
+// means no contact test (point inside, segments crossing) can succeed.
+constexpr double kApartMargin = 1e-9;  // m
+double bound_gap(Vec2 c1, double r1, const ObstacleShape& sh) {
+  if (!(sh.bound_radius >= 0.0)) return -kFarDistance;
+  return norm(sh.bound_center - c1) - r1 - sh.bound_radius;
+}
+
+// Boxes of [a, b] and [c, d] are apart by more than the margin.
+bool boxes_apart(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  return std::max(a.x, b.x) + kApartMargin < std::min(c.x, d.x) ||
+         std::max(c.x, d.x) + kApartMargin < std::min(a.x, b.x) ||
+         std::max(a.y, b.y) + kApartMargin < std::min(c.y, d.y) ||
+         std::max(c.y, d.y) + kApartMargin < std::min(a.y, b.y);
+}
+
+// ring_pair_distance of the footprint and an outline with at least two
+// points: 0 if an edge pair intersects, else the square root of the least
+// squared end point to edge distance (sqrt is monotone, so this is the
+// minimum of the per-pair distances), each end point tested once.
+double footprint_pair_distance(const std::array<Vec2, 4>& a, const std::vector<Vec2>& b,
+                               bool b_closed, bool apart) {
+  const size_t na = a.size(), nb = b.size();
+  const size_t eb = b_closed ? nb : nb - 1;
+  if (!apart) {
+    for (size_t i = 0; i < na; ++i)
+      for (size_t j = 0; j < eb; ++j) {
+        const Vec2 p0 = a[i], p1 = a[(i + 1) % na], q0 = b[j], q1 = b[(j + 1) % nb];
+        if (!boxes_apart(p0, p1, q0, q1) && segments_intersect(p0, p1, q0, q1)) return 0.0;
+      }
+  }
+  double best2 = kFarDistance * kFarDistance;
+  for (size_t i = 0; i < na; ++i)
+    for (size_t j = 0; j < eb; ++j) best2 = std::min(best2, dist2_point_segment(a[i], b[j], b[(j + 1) % nb]));
+  for (size_t j = 0; j < nb; ++j)
+    for (size_t i = 0; i < na; ++i) best2 = std::min(best2, dist2_point_segment(b[j], a[i], a[(i + 1) % na]));
+  return std::sqrt(best2);
+}
+
+double footprint_distance_gap(const std::array<Vec2, 4>& fp, const ObstacleShape& sh, double gap) {
+  const bool apart = gap > kApartMargin;
+  switch (sh.type) {
+    case ObstacleType::Circle: {
+      if (!apart && point_in_ring(sh.center, fp)) return 0.0;
+      return std::max(0.0, ring_distance(sh.center, fp) - sh.radius);
+    }
+    case ObstacleType::Wall: {
+      for (size_t k = 0; !apart && k < sh.points.size(); ++k)
+        if (point_in_ring(sh.points[k], fp)) return 0.0;
+      if (sh.points.size() < 2) return ring_pair_distance(fp, sh.points, false);
+      return std::min(kFarDistance, footprint_pair_distance(fp, sh.points, false, apart));
+    }
+    default: {
+      for (size_t k = 0; !apart && k < fp.size(); ++k)
+        if (point_in_ring(fp[k], sh.points)) return 0.0;
+      for (size_t k = 0; !apart && k < sh.points.size(); ++k)
+        if (point_in_ring(sh.points[k], fp)) return 0.0;
+      if (sh.points.size() < 2) return ring_pair_distance(fp, sh.points, true);
+      return std::min(kFarDistance, footprint_pair_distance(fp, sh.points, true, apart));
+    }
+  }
+}
+}  // namespace
+
 ObstacleShape make_obstacle_shape(const Obstacle& o) {
   ObstacleShape sh;
   sh.type = o.type;
   sh.center = o.center;
   sh.radius = o.radius;
-  if (o.type != ObstacleType::Circle) sh.points = obstacle_outline(o);
+  if (o.type != ObstacleType::Circle) {
+    sh.points = obstacle_outline(o);
+    bound(sh.points, sh.bound_center, sh.bound_radius);
+  } else {
+    sh.bound_center = o.center;
+    sh.bound_radius = std::fabs(o.radius);
+  }
+  if ((o.type != ObstacleType::Circle && sh.points.empty()) || !std::isfinite(sh.bound_center.x) ||
+      !std::isfinite(sh.bound_center.y) ||
+      !std::isfinite(sh.bound_radius))
+    sh.bound_radius = -1.0;  // no bound: always tested in full
   return sh;
 }
 
 double footprint_distance(const std::array<Vec2, 4>& fp, const ObstacleShape& sh) {
-  const std::vector<Vec2> fpv(fp.begin(), fp.end());
-  switch (sh.type) {
-    case ObstacleType::Circle: {
-      if (point_in_polygon(sh.center, fpv)) return 0.0;
-      return std::max(0.0, distance_to_ring(sh.center, fpv) - sh.radius);
-    }
-    case ObstacleType::Wall: {
-      for (const Vec2& p : sh.points)
-        if (point_in_polygon(p, fpv)) return 0.0;
-      return ring_pair_distance(fp, sh.points, false);
-    }
-    default: {
-      for (const Vec2& p : fp)
-        if (point_in_polygon(p, sh.points)) return 0.0;
-      for (const Vec2& p : sh.points)
-        if (point_in_polygon(p, fpv)) return 0.0;
-      return ring_pair_distance(fp, sh.points, true);
-    }
+  Vec2 c;
+  double r = 0.0;
+  bound(fp, c, r);
+  return footprint_distance_gap(fp, sh, bound_gap(c, r, sh));
+}
+
+double footprint_distance_min(const std::array<Vec2, 4>& fp, const std::vector<ObstacleShape>& shapes) {
+  Vec2 c;
+  double r = 0.0;
+  bound(fp, c, r);
+  double best = kFarDistance;
+  for (const ObstacleShape& sh : shapes) {
+    const double gap = bound_gap(c, r, sh);
+    if (gap > best + kApartMargin) continue;  // farther than the nearest so far
+    best = std::min(best, footprint_distance_gap(fp, sh, gap));
   }
+  return best;
 }
 
 double footprint_distance_to_obstacle(const std::array<Vec2, 4>& fp, const Obstacle& o) {

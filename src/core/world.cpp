@@ -421,9 +421,7 @@ void World::Impl::build_obstacles() {
 
 double World::Impl::clearance() const {
   const std::array<Vec2, 4> fp = robot_footprint(x(), y(), theta(), sc.robot);
-  double best = kFarDistance;
-  for (const ObstacleShape& sh : shapes) best = std::min(best, footprint_distance(fp, sh));
-  return best;
+  return footprint_distance_min(fp, shapes);
 }
 
 bool World::Impl::try_free_flight(double vx, double vy, double w, double dt) {

@@ -9,6 +9,7 @@ add_library(echorig_sweep STATIC
   spec_cases.cpp
   generator.cpp
   run_case.cpp
+  wire_values.cpp
   run_process.cpp
   results.cpp
   stats.cpp

@@ -1,5 +1,6 @@
 // One case in-process (run_case.hpp). The loop mirrors echorig-sim's
-// lockstep loop and echorig-controller's reply, message for message.
+// lockstep loop and echorig-controller's reply, message for message; each
+// message takes the values its receiver would decode (wire_values.hpp).
 #include "echorig/sweep/run_case.hpp"
 
 #include <algorithm>
@@ -8,8 +9,9 @@
 #include <optional>
 #include <string>
 
+#include "echorig/bridge/tick_assembler.hpp"
 #include "echorig/control/core_io.hpp"
-#include "echorig/bridge/bridge.hpp"
+#include "echorig/sweep/wire_values.hpp"
 #include "echorig/world.hpp"
 
 
@@ -65,19 +67,18 @@ class Loop {
   }
 
  private:
-  // The three sensor messages of this tick, as the controller assembles them.
+  // The three sensor messages of this tick, as the controller decodes and
+  // assembles them.
   std::optional<SensorFrame> sensors() {
-    const std::array<bridge::Datagram, 3> g = bridge::sensor_datagrams(0, world_.sense());
+    const SensorFrame f = world_.sense();
     std::optional<SensorFrame> out;
     // The recorder gets the ranges as the SONAR message carries them.
-    if (auto d = bridge::decode_sonar(g[0].data.data(), g[0].data.size())) {
-      rec_.feed(d->msg.tick, d->msg.sonar);
-      out = asm_.add(d->msg);
+    if (const auto m = sonar_as_received(bridge::sonar_part(f))) {
+      rec_.feed(m->tick, m->sonar);
+      out = asm_.add(*m);
     }
-    if (auto d = bridge::decode_compass(g[1].data.data(), g[1].data.size()))
-      out = asm_.add(d->msg);
-    if (auto d = bridge::decode_encoders(g[2].data.data(), g[2].data.size()))
-      out = asm_.add(d->msg);
+    if (const auto m = compass_as_received(bridge::compass_part(f))) out = asm_.add(*m);
+    if (const auto m = encoders_as_received(bridge::encoders_part(f))) out = asm_.add(*m);
     return out;
   }
 
@@ -87,11 +88,10 @@ class Loop {
     wf_step(&state_, &params_, &in, &out);
     const ServoCommand cmd{static_cast<int32_t>(out.left_pulse_us),
                            static_cast<int32_t>(out.right_pulse_us)};
-    const std::string w = bridge::encode(0, bridge::WheelCommand{f.tick, f.utime, cmd});
     rec_.feed(f.tick, cmd);
     rec_.feed(status_of(f.tick, f.utime, out));
-    if (auto d = bridge::decode_wheel_cmd(w.data(), w.size()); d && d->msg.tick == world_.tick())
-      world_.set_command(d->msg.cmd);
+    const auto w = wheel_cmd_as_received(bridge::WheelCommand{f.tick, f.utime, cmd});
+    if (w && w->tick == world_.tick()) world_.set_command(w->cmd);
   }
 
   void finish(const std::string& reason) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "echorig/geometry.hpp"
 
@@ -161,4 +162,75 @@ TEST(CoreGeometry, SegmentPrimitives) {
   EXPECT_NEAR(wrap_pi(3.0 * kPi), kPi, 1e-12);
   EXPECT_NEAR(wrap_pi(-kPi), kPi, 1e-12);
   EXPECT_NEAR(wrap_pi(-0.5), -0.5, 1e-15);
+}
+
+namespace {
+// The footprint distance by its definition: 0 when a vertex of one is
+// inside the other, else the least distance over every pair of edges.
+double reference_footprint_distance(const std::array<Vec2, 4>& fp, const Obstacle& o) {
+  const std::vector<Vec2> f(fp.begin(), fp.end());
+  if (o.type == ObstacleType::Circle) {
+    if (point_in_polygon(o.center, f)) return 0.0;
+    return std::max(0.0, distance_to_ring(o.center, f) - o.radius);
+  }
+  const std::vector<Vec2> b = obstacle_outline(o);
+  const bool closed = o.type != ObstacleType::Wall;
+  if (closed)
+    for (const Vec2& p : f)
+      if (point_in_polygon(p, b)) return 0.0;
+  for (const Vec2& p : b)
+    if (point_in_polygon(p, f)) return 0.0;
+  double best = kFarDistance;
+  const size_t eb = closed ? b.size() : b.size() - 1;
+  for (size_t i = 0; i < 4; ++i)
+    for (size_t j = 0; j < eb; ++j)
+      best = std::min(best, distance_segment_segment(f[i], f[(i + 1) % 4], b[j], b[(j + 1) % b.size()]));
+  return best;
+}
+}  // namespace
+
+// The prepared distance (bounding-circle culling, each end point tested
+// once) gives bit for bit the definition's value, far, near, touching and
+// overlapping, for polygons, walls and circles; the minimum over shapes
+// equals the minimum of the definition.
+TEST(CoreGeometry, FootprintDistanceEqualsTheDefinitionBitForBit) {
+  uint64_t s = 12345;
+  auto u = [&s] {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(s >> 11) * (1.0 / 9007199254740992.0);
+  };
+  const RobotConfig robot;
+  int touching = 0, apart = 0;
+  for (int n = 0; n < 4000; ++n) {
+    std::vector<Obstacle> obs;
+    std::vector<ObstacleShape> shapes;
+    for (int k = 0; k < 3; ++k) {
+      Obstacle o;
+      const int kind = static_cast<int>(u() * 4.0);
+      o.center = {u() * 2.0 - 1.0, u() * 2.0 - 1.0};
+      o.radius = 0.05 + 0.5 * u();
+      o.rotation_deg = 360.0 * u();
+      if (kind == 1) o.type = ObstacleType::Circle;
+      if (kind >= 2) {
+        o.type = kind == 2 ? ObstacleType::Wall : ObstacleType::Polygon;
+        o.points = regular_polygon_vertices(o.center, o.radius, 3 + static_cast<int>(u() * 5), 0.0);
+        if (kind == 2) o.points.resize(2 + static_cast<size_t>(u() * 2.0));
+      }
+      obs.push_back(o);
+      shapes.push_back(make_obstacle_shape(o));
+    }
+    const auto fp = robot_footprint(u() * 3.0 - 1.5, u() * 3.0 - 1.5, 2.0 * kPi * u(), robot);
+    double ref_min = kFarDistance;
+    for (size_t k = 0; k < obs.size(); ++k) {
+      const double ref = reference_footprint_distance(fp, obs[k]);
+      const double got = footprint_distance(fp, shapes[k]);
+      ASSERT_EQ(std::memcmp(&ref, &got, sizeof ref), 0) << n << "/" << k << ": " << ref << " vs " << got;
+      ref_min = std::min(ref_min, ref);
+      (ref == 0.0 ? touching : apart) += 1;
+    }
+    const double got_min = footprint_distance_min(fp, shapes);
+    ASSERT_EQ(std::memcmp(&ref_min, &got_min, sizeof ref_min), 0) << n;
+  }
+  EXPECT_GT(touching, 500);
+  EXPECT_GT(apart, 2000);
 }

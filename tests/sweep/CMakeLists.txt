@@ -6,6 +6,11 @@ echorig_add_gtest(test_sweep_spec
   LABELS unit)
 target_compile_definitions(test_sweep_spec PRIVATE ECHORIG_SOURCE_DIR="${ECHORIG_SOURCE_DIR}")
 
+echorig_add_gtest(test_wire_values
+  SOURCES test_wire_values.cpp
+  LIBS echorig::sweep echorig::bridge
+  LABELS unit)
+
 if(TARGET echorig AND TARGET echorig-sim AND TARGET echorig-controller AND LCM_LOGGER_EXECUTABLE)
   find_package(nlohmann_json 3 REQUIRED)
   echorig_add_gtest(test_sweep_cli

@@ -1,8 +1,9 @@
 // echorig sweep: one case in-process. The World and the control core run
 // the lockstep loop of echorig-sim and echorig-controller, and every message
-// those programs would exchange is built with the same LCM bridge functions
-// (sensors go through encode/decode and the TickAssembler, as on the wire)
-// and fed to a report::RunRecorder. So the summary and trajectory.csv equal
+// those programs would exchange carries the values its receiver decodes
+// (wire_values.hpp: the codec's float rounding and checks; the sensor
+// parts are joined by the bridge's TickAssembler) and is fed to a
+// report::RunRecorder. So the summary and trajectory.csv equal
 // what `echorig run` writes for the same scenario file, without processes.
 // Pure: no files, no clocks, no LCM transport.
 #pragma once
