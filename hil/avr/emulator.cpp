@@ -2,12 +2,14 @@
 #include "emulator.hpp"
 
 #include <poll.h>
+#include <sys/resource.h>
 #include <signal.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -38,6 +40,14 @@ uint64_t now_ns() {
   return static_cast<uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<uint64_t>(ts.tv_nsec);
 }
 
+// CPU time of this process so far (user + system), seconds.
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6; };
+  return s(ru.ru_utime) + s(ru.ru_stime);
+}
+
 struct TickSummary {
   size_t n = 0;
   uint32_t min = 0, median = 0, max = 0;
@@ -55,20 +65,36 @@ TickSummary summarize(std::vector<uint32_t> v) {
 }
 
 // Publishes the measured pins on AVR_PINS after every completed PWM period
-// (the bridge encodes the message).
+// (the bridge encodes the message). Coalescing (lockstep), only the newest
+// state goes out, once per flush(): every datagram wakes every process on
+// the bus, and ten servo periods per control tick would outnumber the run's
+// own messages.
 class PinsPublisher {
  public:
-  PinsPublisher(Board& b, lcm::LCM& lcm) : b_(b), lcm_(lcm) {
+  PinsPublisher(Board& b, lcm::LCM& lcm, bool coalesce) : b_(b), lcm_(lcm), coalesce_(coalesce) {
     for (const auto& c : b.pins()) {
       bridge::AvrPin p;
       p.port = static_cast<int8_t>(c.spec.port);
       p.bit = static_cast<int8_t>(c.spec.bit);
       msg_.pins.push_back(p);
     }
-    b.on_period = [this](size_t idx) { publish(idx); };
+    b.on_period = [this](size_t idx) {
+      if (coalesce_)
+        pending_ = idx;
+      else
+        publish(idx);
+    };
+  }
+
+  void flush() {
+    if (pending_ == kNone) return;
+    publish(pending_);
+    pending_ = kNone;
   }
 
  private:
+  static constexpr size_t kNone = SIZE_MAX;
+
   void publish(size_t idx) {
     const auto& ch = b_.pins();
     const auto& ticks = b_.tick_cycles();
@@ -99,6 +125,8 @@ class PinsPublisher {
 
   Board& b_;
   lcm::LCM& lcm_;
+  const bool coalesce_;
+  size_t pending_ = kNone;
   bridge::AvrPins msg_;
   size_t seen_ = 0;
   uint32_t tmin_ = 0, tmax_ = 0;
@@ -108,8 +136,8 @@ class PinsPublisher {
 // each, and the pacing the options ask for.
 class Emulator {
  public:
-  Emulator(const AvrOptions& o, Board& b, PtyBridge& pty, FILE* ulog)
-      : o_(o), b_(b), pty_(pty), ulog_(ulog),
+  Emulator(const AvrOptions& o, Board& b, PtyBridge& pty, FILE* ulog, PinsPublisher& pins)
+      : o_(o), b_(b), pty_(pty), ulog_(ulog), pins_(pins),
         chunk_(std::max<uint64_t>(1, b.frequency() / 10000)),
         stop_cycle_(o.stop_after > 0 ? static_cast<uint64_t>(o.stop_after * b.frequency())
                                      : UINT64_MAX),
@@ -174,10 +202,14 @@ class Emulator {
     fputc('\n', ulog_);
   }
 
-  // The link, both ways. In lockstep host bytes wait in the gate.
+  // The link, both ways. In lockstep host bytes wait in the gate, so they
+  // are read only at a boundary, and the MCU's bytes go out as whole frames
+  // (one write and one wake-up of the host per frame, not per byte); what
+  // is left goes out at the boundary.
   void service_link() {
+    const bool boundary = !lockstep() || b_.cycle() >= gate_.budget();
     size_t n;
-    while ((n = pty_.read_some(buf_, sizeof buf_)) > 0) {
+    while (boundary && (n = pty_.read_some(buf_, sizeof buf_)) > 0) {
       log_bytes('>', buf_, n);
       if (lockstep())
         gate_.hold(buf_, n);
@@ -190,7 +222,15 @@ class Emulator {
         continue;
       }
       log_bytes('<', buf_, n);
-      pty_.write(buf_, n);
+      if (lockstep())
+        tx_.insert(tx_.end(), buf_, buf_ + n);
+      else
+        pty_.write(buf_, n);
+    }
+    const size_t whole = boundary ? tx_.size() : whole_frames_end(tx_.data(), tx_.size());
+    if (whole > 0) {
+      pty_.write(tx_.data(), whole);
+      tx_.erase(tx_.begin(), tx_.begin() + static_cast<std::ptrdiff_t>(whole));
     }
     if (pty_.has_pending()) pty_.flush();
   }
@@ -201,6 +241,7 @@ class Emulator {
   // silent, so a stalled or loaded host cannot change what the firmware
   // sees (echorig run ends a run that is stuck for good).
   void at_boundary() {
+    pins_.flush();
     std::vector<uint8_t> frames = gate_.release(b_.cycle());
     if (!frames.empty()) {
       b_.uart_push(frames.data(), frames.size());
@@ -227,12 +268,14 @@ class Emulator {
   Board& b_;
   PtyBridge& pty_;
   FILE* ulog_;
+  PinsPublisher& pins_;
   const uint64_t chunk_;
   const uint64_t stop_cycle_;
   LockstepGate gate_;
   uint64_t wall0_ = 0;
   uint32_t last_resets_ = 0;
   uint8_t buf_[4096];
+  std::vector<uint8_t> tx_;  // lockstep: MCU bytes not yet a whole frame
 };
 
 void print_summary(const Board& b, double wall_s) {
@@ -258,6 +301,7 @@ bool write_report(const std::string& path, const std::string& elf, const Board& 
   j["cycles"] = b.cycle();
   j["emulated_s"] = b.emulated_seconds();
   j["wall_s"] = wall_s;
+  j["cpu_s"] = cpu_seconds();
   j["emulated_mhz"] = wall_s > 0 ? static_cast<double>(b.cycle()) / wall_s / 1e6 : 0.0;
   j["resets"] = b.resets();
   j["exit"] = rc;
@@ -333,8 +377,8 @@ int run_emulator(const AvrOptions& o) {
             o.elf.c_str(), board->frequency(), pty.slave_name().c_str(),
             o.pty_link.empty() ? "" : " -> ", o.pty_link.c_str(), speed_text(o.speed).c_str());
 
-  PinsPublisher pins(*board, lcm);
-  Emulator emu(o, *board, pty, ulog.get());
+  PinsPublisher pins(*board, lcm, o.speed < 0);
+  Emulator emu(o, *board, pty, ulog.get(), pins);
   int rc = emu.run();
   ulog.reset();
   const double wall_s = emu.wall_seconds();

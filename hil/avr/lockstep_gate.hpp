@@ -16,6 +16,22 @@
 
 namespace echorig::avr {
 
+/// Length of the prefix of `p` that holds whole frames: up to and including
+/// the last 0x00 that ends a non-empty frame (0 when there is none).
+inline size_t whole_frames_end(const uint8_t* p, size_t n) {
+  size_t end = 0;
+  bool data = false;
+  for (size_t i = 0; i < n; i++) {
+    if (p[i] != 0) {
+      data = true;
+    } else if (data) {
+      end = i + 1;
+      data = false;
+    }
+  }
+  return end;
+}
+
 class LockstepGate {
  public:
   /// `period_cycles`: emulated cycles granted per boundary; the boot period
@@ -51,19 +67,7 @@ class LockstepGate {
   uint64_t discarded() const { return discarded_; }
 
  private:
-  size_t whole_frames() const {
-    size_t end = 0;
-    bool data = false;
-    for (size_t i = 0; i < held_.size(); i++) {
-      if (held_[i] != 0) {
-        data = true;
-      } else if (data) {
-        end = i + 1;
-        data = false;
-      }
-    }
-    return end;
-  }
+  size_t whole_frames() const { return whole_frames_end(held_.data(), held_.size()); }
 
   uint64_t period_;
   uint64_t budget_;
