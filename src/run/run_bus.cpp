@@ -2,6 +2,7 @@
 #include "echorig/run/run_bus.hpp"
 
 #include <lcm/lcm-cpp.hpp>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -47,12 +48,21 @@ void RunBus::subscribe() {
 }
 
 int RunBus::pump(int nap_ms) {
-  if (nap_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(nap_ms));
+  if (nap_ms > 0) {
+    // One nanosleep, not sleep_for: that one resumes after a signal.
+    const timespec ts{nap_ms / 1000, static_cast<long>(nap_ms % 1000) * 1000000L};
+    ::nanosleep(&ts, nullptr);
+  }
   int n = 0;
   // Bounded: LCM's queues are, so this ends; the cap only guards a flood
   // arriving as fast as it is handled.
   while (n < 200000 && lcm_.handleTimeout(0) > 0) ++n;
   return n;
+}
+
+int RunBus::await(int timeout_ms) {
+  const int first = lcm_.handleTimeout(timeout_ms) > 0 ? 1 : 0;
+  return first + pump(0);
 }
 
 bool RunBus::barrier(double timeout_s) {

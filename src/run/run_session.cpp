@@ -49,6 +49,8 @@ using echorig::run::Supervisor;
 
 volatile sig_atomic_t g_signal = 0;
 extern "C" void on_signal(int sig) { g_signal = sig; }
+// A child's exit only has to end the monitor's nap early.
+extern "C" void on_child(int) {}
 
 bool file_exists(const std::string& p) {
   struct stat st;
@@ -312,7 +314,7 @@ bool Runner::wait_ready(const PlannedChild& k, int64_t self_tests_before) {
   if (k.ready == Ready::Started || (k.ready == Ready::LcmUp && !is_udpm(url_))) return true;
   const auto t = Clock::now();
   while (secs_since(t) < k.ready_timeout_s) {
-    bus_->pump(1);
+    bus_->await(1);
     if (is_ready(k, self_tests_before)) {
       trace(k.spec.name + " ready");
       return true;
@@ -617,6 +619,8 @@ void install_signal_handlers() {
   ::sigaction(SIGINT, &sa, nullptr);
   ::sigaction(SIGTERM, &sa, nullptr);
   ::sigaction(SIGHUP, &sa, nullptr);
+  sa.sa_handler = on_child;
+  ::sigaction(SIGCHLD, &sa, nullptr);
   ::signal(SIGPIPE, SIG_IGN);
 }
 

@@ -243,7 +243,8 @@ bool Supervisor::wait_exit(const std::string& name, double timeout_s) {
       break;
     }
     if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // Short: a child that exits by itself usually does so within this.
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
   return true;
 }

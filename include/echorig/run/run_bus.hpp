@@ -61,8 +61,12 @@ class RunBus {
   // are never adopted).
   void sim_started() { sim_started_ = true; }
 
-  // Sleeps nap_ms, then handles everything queued. Returns messages handled.
+  // Sleeps nap_ms (a signal, e.g. a child's exit, ends the nap early), then
+  // handles everything queued. Returns messages handled.
   int pump(int nap_ms);
+  // Waits up to timeout_ms for a message (no nap when one is there), then
+  // handles everything queued. Returns messages handled.
+  int await(int timeout_ms);
   // Publishes a barrier message and handles messages until it comes back:
   // then everything sent before it is in the record. False on timeout.
   bool barrier(double timeout_s);
