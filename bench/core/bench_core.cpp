@@ -10,6 +10,8 @@
 //                         model, /1 the echo model (all six fired together,
 //                         cross-talk on). Subtract BM_PhysicsStep for the
 //                         cost of one scan.
+//   BM_SonarScan          one 6-sensor scan alone (no physics step) at the
+//                         start pose; /0 rays, /1 echo; counter ns_per_scan.
 //   BM_RealTimeFactor     the default scenario, fixed straight command, full
 //                         control loop (advance_control_period + sense +
 //                         state + take_events); counter "rtf" = simulated
@@ -18,6 +20,8 @@
 
 #include <memory>
 
+#include "echorig/geometry.hpp"
+#include "echorig/sonar_echo.hpp"
 #include "echorig/world.hpp"
 
 using namespace echorig;
@@ -76,6 +80,40 @@ static void BM_SonarScanPlusStep(benchmark::State& st) {
                                                   benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SonarScanPlusStep)->Arg(0)->Arg(1);
+
+// One 6-sensor scan alone, no physics step, at the default start pose
+// (0.8 m short of the hexagon's flat side). /0: the ray model through
+// World::ping_now (6 x 7 ray casts); /1: the echo model as the world's
+// ping schedule runs it (all six fired together, cross-talk on, the beam
+// overlaps and scratch kept between pings). Counter ns_per_scan.
+static void BM_SonarScan(benchmark::State& st) {
+  Scenario s = default_scenario();
+  const std::vector<int> all{0, 1, 2, 3, 4, 5};
+  const double th = deg2rad(s.start.heading_deg);
+  double sink = 0.0;
+  if (st.range(0) == 0) {
+    World w(s);
+    for (auto _ : st) sink += w.ping_now(all)[2].range_m;
+  } else {
+    s.sonar.model = SonarModel::Echo;
+    const SonarEcho echo(s.sonar, make_sonar_scene(s.obstacles, s.arena));
+    std::vector<SonarEcho::View> views;
+    for (const SonarMount& m : s.sonar.mounts)
+      views.push_back(SonarEcho::view(sonar_world_pose(m, s.start.x, s.start.y, th)));
+    const std::vector<char> meet = echo.beams_meet(views);
+    EchoScratch scratch;
+    std::vector<double> ranges;
+    for (auto _ : st) {
+      echo.group_ranges(views, scratch, ranges, &meet);
+      sink += ranges[2];
+    }
+  }
+  benchmark::DoNotOptimize(sink);
+  st.counters["ns_per_scan"] = benchmark::Counter(
+      static_cast<double>(st.iterations()) * 1e-9,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_SonarScan)->Arg(0)->Arg(1);
 
 static void BM_RealTimeFactor(benchmark::State& st) {
   const Scenario s = default_scenario();

@@ -57,10 +57,18 @@ struct EchoCircle {
   Vec2 c;
   double r = 0.0;
 };
+// The features of one outline: segments [seg_begin, seg_end) and vertices
+// [vtx_begin, vtx_end), all within `radius` of `center`.
+struct EchoOutline {
+  Vec2 center;
+  double radius = 0.0;
+  size_t seg_begin = 0, seg_end = 0, vtx_begin = 0, vtx_end = 0;
+};
 struct SonarScene {
   std::vector<EchoSegment> segments;
   std::vector<EchoVertex> vertices;
   std::vector<EchoCircle> circles;
+  std::vector<EchoOutline> outlines;  // empty: the model treats all as one
 };
 // Closed obstacles reflect outward; walls and the arena (if enabled) on
 // both sides, so the inside of the arena's corners are concave corners.
@@ -93,10 +101,27 @@ double echo_group_range(const SonarConfig& cfg, const SonarScene& scene,
                         const std::vector<SonarPose>& group, size_t rx,
                         std::vector<EchoReturn>& buf);
 
+// What one ping has already worked out about a vertex and one sensor
+// (whichever sensor sends or hears): its beam factor toward the vertex and
+// whether the legs sensor -> vertex and vertex -> sensor are clear.
+struct EchoMemo {
+  double beam = 0.0;
+  bool has_beam = false;
+  int8_t out = -1, in = -1;  // -1 not known yet, 0 blocked, 1 clear
+};
+// Per sensor, over the features of its mask: the least |side distance| of
+// a segment and the least squared distance to a convex edge (bounds that
+// let a pair of sensors skip features that cannot give a return).
+struct EchoReach {
+  double seg_d = 0.0, edge_q = 0.0, edge_r = 0.0;  // edge_r = sqrt(edge_q)
+};
+
 // Scratch space for SonarEcho::group_ranges (reused between pings).
 struct EchoScratch {
   std::vector<EchoReturn> returns;
   std::vector<uint64_t> seg_ok, vtx_ok;  // bit sets, per sensor
+  std::vector<EchoMemo> memo;            // per sensor, per vertex
+  std::vector<EchoReach> reach;          // per sensor
 };
 
 // The model prepared once for a configuration and a scene (the free
@@ -117,6 +142,8 @@ class SonarEcho {
   struct Masks {
     const uint64_t *seg_tx, *seg_rx, *vtx_tx, *vtx_rx;  // bit sets
     bool beams_meet;  // the specular beams of tx and rx overlap
+    bool vertices = true;  // false: no vertex can give a return
+    EchoMemo *memo_tx = nullptr, *memo_rx = nullptr;  // per vertex, or none
   };
   void returns(const View& tx, const View& rx, bool self, double min_amp, double max_range,
                std::vector<EchoReturn>& out, const Masks* masks = nullptr) const;
@@ -133,11 +160,20 @@ class SonarEcho {
 
  private:
   double beam(double cos_off) const;
-  void mask(const View& v, uint64_t* seg_ok, uint64_t* vtx_ok) const;
+  double beam(double cos_off, EchoMemo* memo) const;
+  double first_range(const EchoReturn* begin, const EchoReturn* end) const;
+  void mask(const View& v, uint64_t* seg_ok, uint64_t* vtx_ok, EchoReach& reach) const;
+  void mask_segments(const View& v, size_t begin, size_t end, uint64_t* seg_ok,
+                     EchoReach& reach) const;
+  void mask_vertices(const View& v, size_t begin, size_t end, uint64_t* vtx_ok,
+                     EchoReach& reach) const;
+  bool pair_masks(size_t k, size_t rx, bool beams, double max_range, EchoScratch& s,
+                  Masks& m) const;
   void plane(size_t j, const View& tx, const View& rx, bool self, double min_amp, double max_range,
              std::vector<EchoReturn>& out) const;
   void vertex(const EchoVertex& v, const View& tx, const View& rx, bool self, double min_amp,
-              double max_range, std::vector<EchoReturn>& out) const;
+              double max_range, std::vector<EchoReturn>& out, EchoMemo* mt = nullptr,
+              EchoMemo* mr = nullptr) const;
   void circle(size_t j, const View& tx, double min_amp, double max_range,
               std::vector<EchoReturn>& out) const;
 

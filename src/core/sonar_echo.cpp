@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "echorig/geometry.hpp"
 
@@ -55,6 +56,12 @@ void add_outline(SonarScene& sc, std::vector<Vec2> pts, bool closed, bool two_si
   if (n < 2) return;
   if (closed && !two_sided && polygon_signed_area(pts) < 0.0) std::reverse(pts.begin(), pts.end());
   const int base = static_cast<int>(sc.segments.size());
+  EchoOutline ol;
+  ol.seg_begin = sc.segments.size();
+  ol.vtx_begin = sc.vertices.size();
+  for (const Vec2& p : pts) ol.center = ol.center + p;
+  ol.center = (1.0 / static_cast<double>(n)) * ol.center;
+  for (const Vec2& p : pts) ol.radius = std::max(ol.radius, norm(p - ol.center));
   const size_t nseg = closed ? n : n - 1;
   for (size_t i = 0; i < nseg; ++i) add_segment(sc, pts[i], pts[(i + 1) % n], two_sided);
   auto seg = [&](size_t i) { return base + static_cast<int>(i % nseg); };
@@ -68,6 +75,9 @@ void add_outline(SonarScene& sc, std::vector<Vec2> pts, bool closed, bool two_si
     const size_t ip = (i + n - 1) % n, in = (i + 1) % n;
     add_joint(sc, pts[i], pts[ip], pts[in], seg(ip), seg(i), closed, two_sided);
   }
+  ol.seg_end = sc.segments.size();
+  ol.vtx_end = sc.vertices.size();
+  sc.outlines.push_back(ol);
 }
 
 // ------------------------------------------------------------ beams
@@ -122,6 +132,13 @@ bool clear(const SonarScene& sc, Vec2 p, Vec2 q, int skip1, int skip2, int skip_
   return true;
 }
 
+// clear(), remembered in *memo (when given) for the rest of the ping.
+bool clear_memo(const SonarScene& sc, Vec2 p, Vec2 q, int skip1, int skip2, int8_t* memo) {
+  if (!memo) return clear(sc, p, q, skip1, skip2, -1);
+  if (*memo < 0) *memo = clear(sc, p, q, skip1, skip2, -1) ? 1 : 0;
+  return *memo == 1;
+}
+
 }  // namespace
 
 SonarScene make_sonar_scene(const std::vector<Obstacle>& obstacles, const Arena& arena) {
@@ -154,7 +171,21 @@ SonarEcho::SonarEcho(const SonarConfig& cfg, SonarScene scene)
       cos_spec_(std::cos(deg2rad(cfg.specular_max_deg))),
       cos_vis_(std::cos(deg2rad(cfg.edge_visibility_deg))),
       corner_tol_(deg2rad(cfg.corner_tolerance_deg)),
-      blank_m_(cfg.min_echo_us / cfg.us_per_cm / 100.0) {}
+      blank_m_(cfg.min_echo_us / cfg.us_per_cm / 100.0) {
+  // Outlines must cover every feature once, in order; else one covers all.
+  size_t seg = 0, vtx = 0;
+  bool ok = true;
+  for (const EchoOutline& o : sc_.outlines) {
+    ok = ok && o.seg_begin == seg && o.vtx_begin == vtx && o.seg_end >= seg && o.vtx_end >= vtx &&
+         std::isfinite(o.center.x) && std::isfinite(o.center.y) && o.radius >= 0.0;
+    seg = o.seg_end;
+    vtx = o.vtx_end;
+  }
+  if (!ok || seg != sc_.segments.size() || vtx != sc_.vertices.size()) {
+    sc_.outlines.assign(1, EchoOutline{{0.0, 0.0}, std::numeric_limits<double>::infinity(), 0,
+                                       sc_.segments.size(), 0, sc_.vertices.size()});
+  }
+}
 
 SonarEcho::View SonarEcho::view(const SonarPose& p) {
   return {p.origin, {std::cos(p.angle), std::sin(p.angle)}};
@@ -162,6 +193,15 @@ SonarEcho::View SonarEcho::view(const SonarPose& p) {
 
 double SonarEcho::beam(double cos_off) const {
   return echo_beam_factor(cfg_, std::acos(std::clamp(cos_off, -1.0, 1.0)));
+}
+
+double SonarEcho::beam(double cos_off, EchoMemo* memo) const {
+  if (!memo) return beam(cos_off);
+  if (!memo->has_beam) {
+    memo->beam = beam(cos_off);
+    memo->has_beam = true;
+  }
+  return memo->beam;
 }
 
 // Specular: the mirror path tx -> Q -> rx off segment j.
@@ -196,8 +236,10 @@ void SonarEcho::plane(size_t j, const View& tx, const View& rx, bool self, doubl
 }
 
 // Corners retro-reflect (own ping only); edges diffract toward any sensor.
+// mt, mr: what this ping knows of the vertex and tx, rx (or nothing).
 void SonarEcho::vertex(const EchoVertex& v, const View& tx, const View& rx, bool self,
-                       double min_amp, double max_range, std::vector<EchoReturn>& out) const {
+                       double min_amp, double max_range, std::vector<EchoReturn>& out,
+                       EchoMemo* mt, EchoMemo* mr) const {
   const bool corner = v.type == EchoTarget::Corner;
   if (corner && (!self || std::fabs(2.0 * v.half_wedge - 0.5 * kPi) > corner_tol_)) return;
   const Vec2 to_tx = tx.o - v.p, to_rx = rx.o - v.p;
@@ -215,11 +257,11 @@ void SonarEcho::vertex(const EchoVertex& v, const View& tx, const View& rx, bool
   if (!(dot(v.bisector, to_tx) > vis * r_tx) || !(dot(v.bisector, to_rx) > vis * r_rx)) return;
   const double ct = -dot(tx.axis, to_tx) / r_tx, cr = self ? ct : -dot(rx.axis, to_rx) / r_rx;
   if (ct <= 0.0 || cr <= 0.0) return;  // behind a transducer
-  const double bt = beam(ct);
-  const double amp = corner ? gain * bt / r_tx : std::sqrt(bt * (self ? bt : beam(cr))) * gain / (r_tx * r_rx);
+  const double bt = beam(ct, mt);
+  const double amp = corner ? gain * bt / r_tx : std::sqrt(bt * (self ? bt : beam(cr, mr))) * gain / (r_tx * r_rx);
   if (!(amp >= min_amp) || !(amp > 0.0)) return;
-  if (!clear(sc_, tx.o, v.p, v.seg1, v.seg2, -1) ||
-      (!self && !clear(sc_, v.p, rx.o, v.seg1, v.seg2, -1)))
+  if (!clear_memo(sc_, tx.o, v.p, v.seg1, v.seg2, mt ? &mt->out : nullptr) ||
+      (!self && !clear_memo(sc_, v.p, rx.o, v.seg1, v.seg2, mr ? &mr->in : nullptr)))
     return;
   out.push_back({v.type, 0.5 * (r_tx + r_rx), amp, v.p, !self});
 }
@@ -266,9 +308,11 @@ void SonarEcho::returns(const View& tx, const View& rx, bool self, double min_am
     if (self || m->beams_meet)
       for_both(m->seg_tx, m->seg_rx, words_for(ns),
                [&](size_t j) { plane(j, tx, rx, self, min_amp, max_range, out); });
-    for_both(m->vtx_tx, m->vtx_rx, words_for(nv), [&](size_t j) {
-      vertex(sc_.vertices[j], tx, rx, self, min_amp, max_range, out);
-    });
+    if (m->vertices)
+      for_both(m->vtx_tx, m->vtx_rx, words_for(nv), [&](size_t j) {
+        vertex(sc_.vertices[j], tx, rx, self, min_amp, max_range, out,
+               m->memo_tx ? m->memo_tx + j : nullptr, m->memo_rx ? m->memo_rx + j : nullptr);
+      });
   }
   if (self)
     for (size_t j = 0; j < sc_.circles.size(); ++j) circle(j, tx, min_amp, max_range, out);
@@ -276,23 +320,46 @@ void SonarEcho::returns(const View& tx, const View& rx, bool self, double min_am
 
 // Features a sensor can take part in at all, whatever the other end of the
 // path: a segment with its reflecting side toward the sensor and some of it
-// ahead; a vertex ahead and visible from the sensor. One bit per feature.
-void SonarEcho::mask(const View& v, uint64_t* seg_ok, uint64_t* vtx_ok) const {
-  for (size_t j = 0; j < sc_.segments.size(); ++j) {
+// ahead; a vertex ahead and visible from the sensor. One bit per feature;
+// `reach` gets the least |side distance| and squared edge distance over the
+// marked ones.
+void SonarEcho::mask(const View& v, uint64_t* seg_ok, uint64_t* vtx_ok, EchoReach& reach) const {
+  reach.seg_d = reach.edge_q = std::numeric_limits<double>::infinity();
+  for (const EchoOutline& o : sc_.outlines) {
+    // Wholly behind the sensor (by more than rounding): nothing of it is ahead.
+    if (dot(v.axis, o.center - v.o) + o.radius < -1e-9) continue;
+    mask_segments(v, o.seg_begin, o.seg_end, seg_ok, reach);
+    mask_vertices(v, o.vtx_begin, o.vtx_end, vtx_ok, reach);
+  }
+  reach.edge_r = std::sqrt(reach.edge_q);
+}
+
+void SonarEcho::mask_segments(const View& v, size_t begin, size_t end, uint64_t* seg_ok,
+                              EchoReach& reach) const {
+  for (size_t j = begin; j < end; ++j) {
     const EchoSegment& s = sc_.segments[j];
     const double d = dot(v.o - s.a, s.n);
     const bool side = s.two_sided ? d != 0.0 : d > 0.0;
     const bool ahead = dot(v.axis, s.a - v.o) > 0.0 || dot(v.axis, s.b - v.o) > 0.0;
-    if (side && ahead && std::fabs(d) <= 2.0 * cfg_.plane_range_m) seg_ok[j / 64] |= uint64_t{1} << (j % 64);
+    if (side && ahead && std::fabs(d) <= 2.0 * cfg_.plane_range_m) {
+      seg_ok[j / 64] |= uint64_t{1} << (j % 64);
+      reach.seg_d = std::min(reach.seg_d, std::fabs(d));
+    }
   }
-  for (size_t j = 0; j < sc_.vertices.size(); ++j) {
+}
+
+void SonarEcho::mask_vertices(const View& v, size_t begin, size_t end, uint64_t* vtx_ok,
+                              EchoReach& reach) const {
+  for (size_t j = begin; j < end; ++j) {
     const EchoVertex& x = sc_.vertices[j];
     const Vec2 to = v.o - x.p;
     if (!(dot(v.axis, to) < 0.0)) continue;  // behind the sensor
     const double vis = x.type == EchoTarget::Corner ? x.cos_half : std::max(x.cos_half, cos_vis_);
     const double b = dot(x.bisector, to);
     const bool seen = vis < 0.0 ? b > vis * norm(to) : b > 0.0 && b * b > vis * vis * dot(to, to);
-    if (seen) vtx_ok[j / 64] |= uint64_t{1} << (j % 64);
+    if (!seen) continue;
+    vtx_ok[j / 64] |= uint64_t{1} << (j % 64);
+    if (x.type == EchoTarget::Edge) reach.edge_q = std::min(reach.edge_q, dot(to, to));
   }
 }
 
@@ -305,18 +372,45 @@ std::vector<char> SonarEcho::beams_meet(const std::vector<View>& group) const {
   return out;
 }
 
+// The masks of k's ping heard by rx (amplitude threshold 1), or false when
+// nothing of it can be heard within max_range: plane() rejects a segment
+// whose two side distances average beyond max_range, vertex() an edge whose
+// squared distances multiply beyond the edge gain squared or whose distances
+// average beyond max_range (a cross-talk corner never answers), and the
+// sensors' least values bound those of every common feature (rounding is
+// monotone, so the bounds hold for the computed values too).
+bool SonarEcho::pair_masks(size_t k, size_t rx, bool beams, double max_range, EchoScratch& s,
+                           Masks& m) const {
+  const EchoReach& a = s.reach[k];
+  const EchoReach& b = s.reach[rx];
+  const double gain = cfg_.edge_range_m * cfg_.edge_range_m;
+  const bool planes = beams && !(0.5 * (a.seg_d + b.seg_d) > max_range);
+  const bool edges = !(a.edge_q * b.edge_q > gain * gain) &&
+                     !(0.5 * (a.edge_r + b.edge_r) > max_range);
+  if (!planes && !edges) return false;
+  const size_t ws = words_for(sc_.segments.size()), wv = words_for(sc_.vertices.size());
+  const size_t nv = sc_.vertices.size();
+  m = Masks{s.seg_ok.data() + k * ws, s.seg_ok.data() + rx * ws, s.vtx_ok.data() + k * wv,
+            s.vtx_ok.data() + rx * wv, planes, edges, s.memo.data() + k * nv, s.memo.data() + rx * nv};
+  return true;
+}
+
 void SonarEcho::group_ranges(const std::vector<View>& group, EchoScratch& s,
                              std::vector<double>& ranges, const std::vector<char>* meet) const {
   const size_t n = group.size(), ns = sc_.segments.size(), nv = sc_.vertices.size();
   const size_t ws = words_for(ns), wv = words_for(nv);
   s.seg_ok.assign(n * ws + 1, 0);
   s.vtx_ok.assign(n * wv + 1, 0);
-  for (size_t k = 0; k < n; ++k) mask(group[k], s.seg_ok.data() + k * ws, s.vtx_ok.data() + k * wv);
+  s.memo.assign(n * nv + 1, EchoMemo{});
+  s.reach.resize(n);
+  for (size_t k = 0; k < n; ++k)
+    mask(group[k], s.seg_ok.data() + k * ws, s.vtx_ok.data() + k * wv, s.reach[k]);
   ranges.assign(n, -1.0);
   for (size_t rx = 0; rx < n; ++rx) {
     s.returns.clear();
     const Masks own{s.seg_ok.data() + rx * ws, s.seg_ok.data() + rx * ws,
-                    s.vtx_ok.data() + rx * wv, s.vtx_ok.data() + rx * wv, true};
+                    s.vtx_ok.data() + rx * wv, s.vtx_ok.data() + rx * wv, true, true,
+                    s.memo.data() + rx * nv, s.memo.data() + rx * nv};
     returns(group[rx], group[rx], true, 1.0, kFarDistance, s.returns, &own);
     double best = first_range(s.returns);
     for (size_t k = 0; cfg_.crosstalk && k < n; ++k) {
@@ -324,20 +418,27 @@ void SonarEcho::group_ranges(const std::vector<View>& group, EchoScratch& s,
       // Returns beyond the best one so far cannot be first: skip them early.
       const bool beams = meet && meet->size() == n * n ? (*meet)[k * n + rx] != 0
                                                        : cones_meet(group[k], group[rx], cos_spec_);
-      const Masks m{s.seg_ok.data() + k * ws, s.seg_ok.data() + rx * ws,
-                    s.vtx_ok.data() + k * wv, s.vtx_ok.data() + rx * wv, beams};
-      returns(group[k], group[rx], false, 1.0, best < 0.0 ? kFarDistance : best, s.returns, &m);
-      best = first_range(s.returns);
+      const double max_range = best < 0.0 ? kFarDistance : best;
+      Masks m{};
+      if (!pair_masks(k, rx, beams, max_range, s, m)) continue;
+      const size_t from = s.returns.size();
+      returns(group[k], group[rx], false, 1.0, max_range, s.returns, &m);
+      const double b = first_range(s.returns.data() + from, s.returns.data() + s.returns.size());
+      if (b >= 0.0 && (best < 0.0 || b < best)) best = b;
     }
     ranges[rx] = best;
   }
 }
 
 double SonarEcho::first_range(const std::vector<EchoReturn>& returns) const {
+  return first_range(returns.data(), returns.data() + returns.size());
+}
+
+double SonarEcho::first_range(const EchoReturn* begin, const EchoReturn* end) const {
   double best = -1.0;
-  for (const EchoReturn& r : returns) {
-    if (!(r.amplitude >= 1.0) || r.range_m < blank_m_) continue;
-    if (best < 0.0 || r.range_m < best) best = r.range_m;
+  for (const EchoReturn* r = begin; r != end; ++r) {
+    if (!(r->amplitude >= 1.0) || r->range_m < blank_m_) continue;
+    if (best < 0.0 || r->range_m < best) best = r->range_m;
   }
   return best;
 }
