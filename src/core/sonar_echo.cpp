@@ -379,8 +379,8 @@ std::vector<char> SonarEcho::beams_meet(const std::vector<View>& group) const {
 // average beyond max_range (a cross-talk corner never answers), and the
 // sensors' least values bound those of every common feature (rounding is
 // monotone, so the bounds hold for the computed values too).
-bool SonarEcho::pair_masks(size_t k, size_t rx, bool beams, double max_range, EchoScratch& s,
-                           Masks& m) const {
+inline bool SonarEcho::pair_masks(size_t k, size_t rx, bool beams, double max_range,
+                                  EchoScratch& s, Masks& m) const {
   const EchoReach& a = s.reach[k];
   const EchoReach& b = s.reach[rx];
   const double gain = cfg_.edge_range_m * cfg_.edge_range_m;
@@ -390,8 +390,14 @@ bool SonarEcho::pair_masks(size_t k, size_t rx, bool beams, double max_range, Ec
   if (!planes && !edges) return false;
   const size_t ws = words_for(sc_.segments.size()), wv = words_for(sc_.vertices.size());
   const size_t nv = sc_.vertices.size();
-  m = Masks{s.seg_ok.data() + k * ws, s.seg_ok.data() + rx * ws, s.vtx_ok.data() + k * wv,
-            s.vtx_ok.data() + rx * wv, planes, edges, s.memo.data() + k * nv, s.memo.data() + rx * nv};
+  m.seg_tx = s.seg_ok.data() + k * ws;
+  m.seg_rx = s.seg_ok.data() + rx * ws;
+  m.vtx_tx = s.vtx_ok.data() + k * wv;
+  m.vtx_rx = s.vtx_ok.data() + rx * wv;
+  m.beams_meet = planes;
+  m.vertices = edges;
+  m.memo_tx = s.memo.data() + k * nv;
+  m.memo_rx = s.memo.data() + rx * nv;
   return true;
 }
 
@@ -406,6 +412,7 @@ void SonarEcho::group_ranges(const std::vector<View>& group, EchoScratch& s,
   for (size_t k = 0; k < n; ++k)
     mask(group[k], s.seg_ok.data() + k * ws, s.vtx_ok.data() + k * wv, s.reach[k]);
   ranges.assign(n, -1.0);
+  const bool have_meet = meet && meet->size() == n * n;
   for (size_t rx = 0; rx < n; ++rx) {
     s.returns.clear();
     const Masks own{s.seg_ok.data() + rx * ws, s.seg_ok.data() + rx * ws,
@@ -416,10 +423,10 @@ void SonarEcho::group_ranges(const std::vector<View>& group, EchoScratch& s,
     for (size_t k = 0; cfg_.crosstalk && k < n; ++k) {
       if (k == rx) continue;
       // Returns beyond the best one so far cannot be first: skip them early.
-      const bool beams = meet && meet->size() == n * n ? (*meet)[k * n + rx] != 0
-                                                       : cones_meet(group[k], group[rx], cos_spec_);
+      const bool beams = have_meet ? (*meet)[k * n + rx] != 0
+                                   : cones_meet(group[k], group[rx], cos_spec_);
       const double max_range = best < 0.0 ? kFarDistance : best;
-      Masks m{};
+      Masks m;
       if (!pair_masks(k, rx, beams, max_range, s, m)) continue;
       const size_t from = s.returns.size();
       returns(group[k], group[rx], false, 1.0, max_range, s.returns, &m);
