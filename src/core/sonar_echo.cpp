@@ -214,14 +214,14 @@ void SonarEcho::plane(size_t j, const View& tx, const View& rx, bool self, doubl
   if (0.5 * (std::fabs(da) + std::fabs(db)) > max_range) return;    // later than the best
   const Vec2 mirror = tx.o - (2.0 * da) * s.n;
   const Vec2 q = mirror + (std::fabs(da) / (std::fabs(da) + std::fabs(db))) * (rx.o - mirror);
-  const Vec2 ab = s.b - s.a;
-  const double t = dot(q - s.a, ab) / dot(ab, ab);
-  if (!(t > 0.0 && t < 1.0)) return;  // the end points are edges
   // The incidence rule, on squares first (cos a >= c  <=>  d >= c |v|).
   const Vec2 qt = q - tx.o, qr = q - rx.o;
   const double dt = dot(tx.axis, qt), dr = self ? dt : dot(rx.axis, qr);
   const double c2 = cos_spec_ * cos_spec_ * (cos_spec_ > 0.0 ? 1.0 : -1.0);
   if (dt <= 0.0 || dr <= 0.0 || dt * dt < c2 * dot(qt, qt) || dr * dr < c2 * dot(qr, qr)) return;
+  const Vec2 ab = s.b - s.a;
+  const double t = dot(q - s.a, ab) / dot(ab, ab);
+  if (!(t > 0.0 && t < 1.0)) return;  // the end points are edges
   const double half_path = 0.5 * norm(rx.o - mirror);
   if (!(half_path > 0.0) || half_path > max_range || half_path * min_amp > cfg_.plane_range_m)
     return;
