@@ -32,7 +32,7 @@ target_link_libraries(echorig_run_options PRIVATE CLI11::CLI11 echorig::warnings
 
 # One experiment: the child table, the bus/recorder, the steps
 # (run_session.hpp: run_experiment()).
-add_library(echorig_run_session STATIC children.cpp run_bus.cpp run_session.cpp)
+add_library(echorig_run_session STATIC children.cpp run_bus.cpp run_session.cpp udpm_receiver.cpp)
 add_library(echorig::run_session ALIAS echorig_run_session)
 target_include_directories(echorig_run_session PUBLIC ${ECHORIG_SOURCE_DIR}/include)
 target_link_libraries(echorig_run_session

@@ -35,7 +35,10 @@ bool RunBus::open_log(const std::string& path) {
 
 void RunBus::close_log() { log_.reset(); }
 
+std::string RunBus::receive_directly(const std::string& url) { return raw_.open(url); }
+
 void RunBus::subscribe() {
+  if (raw_.is_open()) return;  // everything comes through raw_
   for (int i = 0; i < report::wire::kChannelCount; ++i) {
     const char* name = report::wire::channel_name(static_cast<Channel>(i));
     lcm::Subscription* s = lcm_.subscribe(name, &RunBus::on_message, this);
@@ -53,16 +56,30 @@ int RunBus::pump(int nap_ms) {
     const timespec ts{nap_ms / 1000, static_cast<long>(nap_ms % 1000) * 1000000L};
     ::nanosleep(&ts, nullptr);
   }
-  int n = 0;
-  // Bounded: LCM's queues are, so this ends; the cap only guards a flood
+  return drain();
+}
+
+int RunBus::drain() {
+  // Bounded: the queues are, so this ends; the cap only guards a flood
   // arriving as fast as it is handled.
-  while (n < 200000 && lcm_.handleTimeout(0) > 0) ++n;
+  constexpr int kCap = 200000;
+  if (raw_.is_open()) {
+    return raw_.drain(
+        [this](const char* ch, const void* d, size_t n, int64_t t) { on_datagram(ch, d, n, t); },
+        kCap);
+  }
+  int n = 0;
+  while (n < kCap && lcm_.handleTimeout(0) > 0) ++n;
   return n;
 }
 
 int RunBus::await(int timeout_ms) {
+  if (raw_.is_open()) {
+    raw_.wait(timeout_ms);
+    return drain();
+  }
   const int first = lcm_.handleTimeout(timeout_ms) > 0 ? 1 : 0;
-  return first + pump(0);
+  return first + drain();
 }
 
 bool RunBus::barrier(double timeout_s) {
@@ -71,7 +88,7 @@ bool RunBus::barrier(double timeout_s) {
   lcm_.publish(barrier_channel_, payload.data(), static_cast<unsigned>(payload.size()));
   const auto t0 = std::chrono::steady_clock::now();
   while (barrier_seen_ < want) {
-    lcm_.handleTimeout(10);
+    await(10);
     if (std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(timeout_s)) {
       return false;
     }
@@ -80,12 +97,22 @@ bool RunBus::barrier(double timeout_s) {
 }
 
 void RunBus::on_handshake(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  handshake(channel, rbuf->data, rbuf->data_size);
+}
+
+void RunBus::handshake(const std::string& channel, const void* data, size_t size) {
   if (channel == kSelfTestChannel) {
     ++self_tests_;
     return;
   }
-  const std::string payload(static_cast<const char*>(rbuf->data), rbuf->data_size);
+  const std::string payload(static_cast<const char*>(data), size);
   if (payload == std::to_string(barrier_sent_)) barrier_seen_ = barrier_sent_;
+}
+
+void RunBus::on_datagram(const char* channel, const void* data, size_t size, int64_t recv_utime) {
+  const std::string ch(channel);
+  if (ch == kSelfTestChannel || ch == barrier_channel_) return handshake(ch, data, size);
+  message(ch, data, size, recv_utime);
 }
 
 bool RunBus::is_own(Channel c, int64_t id) {
@@ -106,13 +133,18 @@ bool RunBus::is_own(Channel c, int64_t id) {
 }
 
 void RunBus::on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  message(channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
+}
+
+void RunBus::message(const std::string& channel, const void* data, size_t size,
+                     int64_t recv_utime) {
   const Channel c = report::wire::channel_of(channel);
   if (c == Channel::Unknown) return;
-  if (rbuf->data_size > lim_.max_message_bytes) {
+  if (size > lim_.max_message_bytes) {
     rec_.note_malformed();
     return;
   }
-  const auto id = report::wire::run_id_of(c, rbuf->data, rbuf->data_size);
+  const auto id = report::wire::run_id_of(c, data, size);
   if (!id) {
     rec_.note_malformed();
     return;
@@ -128,27 +160,28 @@ void RunBus::on_message(const lcm::ReceiveBuffer* rbuf, const std::string& chann
   if (per_channel_[idx(c)] >= lim_.max_per_channel) return;
   ++per_channel_[idx(c)];
   ++own_;
-  record(rbuf, channel);
+  record(channel, data, size, recv_utime);
   if (c == Channel::HilStats) {
-    const auto link = report::wire::decode_hil_stats_link(rbuf->data, rbuf->data_size);
+    const auto link = report::wire::decode_hil_stats_link(data, size);
     if (link && link->state == "running" && link->port == hil_port_) hil_running_ = true;
   }
-  rec_.feed_raw(channel, rbuf->data, static_cast<int>(rbuf->data_size));
+  rec_.feed_raw(channel, data, static_cast<int>(size));
 }
 
-void RunBus::record(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+void RunBus::record(const std::string& channel, const void* data, size_t size,
+                    int64_t recv_utime) {
   if (!log_) return;
-  const int64_t bytes = static_cast<int64_t>(rbuf->data_size + channel.size()) + 32;
+  const int64_t bytes = static_cast<int64_t>(size + channel.size()) + 32;
   if (log_bytes_ + bytes > lim_.max_log_bytes) {
     log_truncated_ = true;
     return;
   }
   lcm::LogEvent ev{};
   ev.eventnum = logged_;
-  ev.timestamp = rbuf->recv_utime;
+  ev.timestamp = recv_utime;
   ev.channel = channel;
-  ev.datalen = static_cast<int32_t>(rbuf->data_size);
-  ev.data = rbuf->data;
+  ev.datalen = static_cast<int32_t>(size);
+  ev.data = const_cast<void*>(data);
   if (log_->writeEvent(&ev) == 0) {
     ++logged_;
     log_bytes_ += bytes;

@@ -255,6 +255,10 @@ int Runner::open_bus() {
   }
   echorig::run::BusLimits lim;
   bus_ = std::make_unique<echorig::run::RunBus>(*lcm_, rec_, lim);
+  if (is_udpm(url_)) {
+    if (const std::string err = bus_->receive_directly(url_); !err.empty())
+      say("note: " + err + "; receiving through LCM");
+  }
   // Leftovers of an earlier run in the same directory would be mistaken
   // for this run's.
   for (const char* f : {"avr.json", "summary.json", "run.lcmlog.lcm-logger"}) {

@@ -1,4 +1,5 @@
-// Unit tests of RunBus (run_bus.hpp), in process over LCM's memq:// provider:
+// Unit tests of RunBus (run_bus.hpp), in process over LCM's memq:// provider
+// (and once over udpm:// with its own socket, receive_directly):
 // one run id followed, other runs' messages ignored and counted, malformed
 // ones counted, only the run's channels recorded, everything bounded, and
 // the handshakes (self-test, HIL_STATS, barrier).
@@ -6,6 +7,9 @@
 
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -203,6 +207,91 @@ TEST_F(RunBusTest, Handshakes) {
 
   EXPECT_TRUE(bus.barrier(1.0));
   EXPECT_TRUE(bus.barrier(1.0));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- direct udpm
+// The same bus on a real udpm:// URL, reading the group with its own socket
+// (receive_directly): what the run records must not depend on the path.
+// Port 17893 (the run engineer's range).
+namespace {
+
+constexpr const char* kUdpmUrl = "udpm://239.255.76.67:17893?ttl=0&recv_buf_size=1048576";
+
+// Sends one datagram to the group as it is, with no LCM framing around it.
+void send_datagram(const std::string& bytes) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(fd, 0);
+  const unsigned char ttl = 0, loop = 1;
+  ::setsockopt(fd, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);
+  ::setsockopt(fd, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof loop);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(17893);
+  ::inet_aton("239.255.76.67", &to.sin_addr);
+  EXPECT_EQ(::sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to),
+            static_cast<ssize_t>(bytes.size()));
+  ::close(fd);
+}
+
+// Handles what arrives until `done` or 2 s (the datagrams are local).
+template <class Done>
+bool pump_until(RunBus& bus, Done done) {
+  for (int i = 0; i < 200 && !done(); ++i) bus.await(10);
+  return done();
+}
+
+TEST(RunBusDirect, RecordsTheRunLikeLcmsReceiverAndSeesTheHandshakes) {
+  char t[] = "/tmp/echorig-run-bus-XXXXXX";
+  ASSERT_NE(mkdtemp(t), nullptr);
+  const std::string dir = t;
+  lcm::LCM lcm(kUdpmUrl);
+  ASSERT_TRUE(lcm.good());
+  echorig::Scenario sc;
+  echorig::report::RunRecorder rec{sc};
+  RunBus bus(lcm, rec, BusLimits{});
+  ASSERT_EQ(bus.receive_directly(kUdpmUrl), "");
+  ASSERT_TRUE(bus.open_log(dir + "/run.lcmlog"));
+  bus.subscribe();
+  bus.expect_run_id(42);
+  {
+    lcm::LCM child(kUdpmUrl);  // another process's LCM: its self-test
+    lcm_subscribe(child.getUnderlyingLCM(), "NOTHING",
+                  [](const lcm_recv_buf_t*, const char*, void*) {}, nullptr);
+    ASSERT_TRUE(pump_until(bus, [&] { return bus.self_tests() >= 1; }));
+    for (int64_t k = 0; k < 300; ++k) {
+      const std::string b = encode(state(k, 42));
+      child.publish("ROBOT_STATE", b.data(), static_cast<unsigned>(b.size()));
+    }
+    const std::string other = encode(state(1, 7, 9.0));
+    child.publish("ROBOT_STATE", other.data(), static_cast<unsigned>(other.size()));
+    child.publish("UNRELATED", other.data(), static_cast<unsigned>(other.size()));
+  }
+  send_datagram("not LCM at all");
+  send_datagram(std::string("LC03\0\0\0\1", 8) + std::string(40, 'x'));  // a fragment
+  ASSERT_TRUE(bus.barrier(2.0));  // after it, all of the above is handled
+  bus.close_log();
+  EXPECT_EQ(bus.own_messages(), 300);
+  EXPECT_EQ(bus.foreign_messages(), 1);
+  EXPECT_EQ(bus.other_run_ids(), (std::vector<int64_t>{7}));
+  EXPECT_EQ(rec.state_count(), 300);
+  EXPECT_DOUBLE_EQ(rec.rows().at(1).x, 0.5);
+  const auto logged = log_channels(dir + "/run.lcmlog");
+  EXPECT_EQ(logged.at("ROBOT_STATE"), 300);
+  EXPECT_EQ(logged.size(), 1u);  // no handshakes, nothing unrelated
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+}
+
+TEST(RunBusDirect, RefusesWhatIsNotAUdpmGroup) {
+  lcm::LCM lcm("memq://");
+  echorig::Scenario sc;
+  echorig::report::RunRecorder rec{sc};
+  RunBus bus(lcm, rec, BusLimits{});
+  EXPECT_NE(bus.receive_directly("memq://"), "");
+  EXPECT_NE(bus.receive_directly("udpm://not-an-address:17893"), "");
+  EXPECT_NE(bus.receive_directly("udpm://239.255.76.67:99999"), "");
 }
 
 }  // namespace

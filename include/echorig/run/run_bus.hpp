@@ -21,6 +21,7 @@
 
 #include "echorig/report/report.hpp"
 #include "echorig/report/wire.hpp"
+#include "echorig/run/udpm_receiver.hpp"
 
 namespace lcm {
 class LCM;
@@ -48,6 +49,10 @@ class RunBus {
   bool open_log(const std::string& path);
   // Flushes and closes run.lcmlog (idempotent).
   void close_log();
+  // udpm:// only, before subscribe(): the run's datagrams are read from a
+  // socket of its own (udpm_receiver.hpp), not through LCM's receiver.
+  // Returns "" or why not (then LCM's receiver is used).
+  std::string receive_directly(const std::string& url);
   // Subscribes to the run's channels and the handshake channels.
   void subscribe();
 
@@ -84,13 +89,19 @@ class RunBus {
 
   void on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_handshake(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  // A datagram read directly (receive_directly).
+  void on_datagram(const char* channel, const void* data, size_t size, int64_t recv_utime);
 
  private:
   static size_t idx(report::wire::Channel c) { return static_cast<size_t>(c); }
   bool is_own(report::wire::Channel c, int64_t id);
-  void record(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void message(const std::string& channel, const void* data, size_t size, int64_t recv_utime);
+  void handshake(const std::string& channel, const void* data, size_t size);
+  void record(const std::string& channel, const void* data, size_t size, int64_t recv_utime);
+  int drain();
 
   lcm::LCM& lcm_;
+  UdpmReceiver raw_;
   report::RunRecorder& rec_;
   BusLimits lim_;
   std::unique_ptr<lcm::LogFile> log_;
