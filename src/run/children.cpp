@@ -149,6 +149,8 @@ PlannedChild sim(const LaunchContext& c) {
   append(a, {"--lcm-url", c.url, "--state-csv", c.out_dir + "/sim_state.csv"});
   if (!c.opt->mode.empty()) append(a, {"--mode", c.opt->mode});
   append(a, run_id_arg(c, Program::Sim));
+  k.start_gate = c.out_dir + "/sim.start";
+  append(a, {"--start-gate", k.start_gate});
   a.push_back("--quiet");
   return k;
 }

@@ -8,6 +8,7 @@
 #include "echorig/run/run_session.hpp"
 
 #include <lcm/lcm-cpp.hpp>
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -24,6 +25,7 @@
 #include <optional>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -178,6 +180,9 @@ class Runner {
   int resolve();
   int open_bus();
   void launch();
+  void spawn_gated(const PlannedChild& k);
+  void start(const PlannedChild& k);
+  void close_gate();
   bool is_ready(const PlannedChild& k, int64_t self_tests_before) const;
   bool wait_ready(const PlannedChild& k, int64_t self_tests_before);
   void monitor();
@@ -199,6 +204,8 @@ class Runner {
   std::unique_ptr<echorig::run::RunBus> bus_;
   Supervisor sup_;
   std::string url_;
+  int gate_fd_ = -1;  // write end of the gated child's start FIFO
+  std::string gate_path_;
   int rc_ = 0;
   std::string failure_;
   bool trace_ = std::getenv("ECHORIG_RUN_TRACE") != nullptr;
@@ -289,18 +296,62 @@ int Runner::open_bus() {
 // ---------------------------------------------------------------- launch
 void Runner::launch() {
   for (const PlannedChild& k : plan_) {
+    if (!k.start_gate.empty()) spawn_gated(k);
+  }
+  for (const PlannedChild& k : plan_) {
     const bool is_sim = k.spec.name == "sim";
     if (is_sim) {
       bus_->pump(0);  // what came before the sim is not its
       bus_->sim_started();
     }
     const int64_t self_tests = bus_->self_tests();
-    if (!k.pty_link.empty()) ::unlink(k.pty_link.c_str());
-    sup_.spawn(k.spec);
+    start(k);
     trace(k.spec.name + " started");
     if (is_sim) sim_start_ = Clock::now();
     if (!wait_ready(k, self_tests)) return;
   }
+}
+
+// The gated child starts up (loads, links) while the others do; the FIFO's
+// write end stays open until shutdown, so the byte is there whenever the
+// child opens it. Without a FIFO it is spawned at its turn, ungated.
+void Runner::spawn_gated(const PlannedChild& k) {
+  ::unlink(k.start_gate.c_str());
+  if (::mkfifo(k.start_gate.c_str(), 0600) != 0) return;
+  gate_fd_ = ::open(k.start_gate.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+  if (gate_fd_ < 0) {
+    ::unlink(k.start_gate.c_str());
+    return;
+  }
+  gate_path_ = k.start_gate;
+  sup_.spawn(k.spec);
+  trace(k.spec.name + " spawned, waiting at its start gate");
+}
+
+void Runner::start(const PlannedChild& k) {
+  if (!k.start_gate.empty() && gate_fd_ >= 0) {
+    if (::write(gate_fd_, "1", 1) != 1) throw std::runtime_error("cannot open the start gate");
+    return;
+  }
+  if (!k.pty_link.empty()) ::unlink(k.pty_link.c_str());
+  echorig::run::ChildSpec spec = k.spec;
+  if (!k.start_gate.empty()) {  // no FIFO here: the flag goes
+    auto& a = spec.argv;
+    for (size_t i = 0; i + 1 < a.size(); ++i) {
+      if (a[i] == "--start-gate") {
+        a.erase(a.begin() + static_cast<std::ptrdiff_t>(i), a.begin() + static_cast<std::ptrdiff_t>(i) + 2);
+        break;
+      }
+    }
+  }
+  sup_.spawn(spec);
+}
+
+void Runner::close_gate() {
+  if (gate_fd_ < 0) return;
+  ::close(gate_fd_);
+  ::unlink(gate_path_.c_str());
+  gate_fd_ = -1;
 }
 
 bool Runner::is_ready(const PlannedChild& k, int64_t self_tests_before) const {
@@ -485,6 +536,7 @@ void Runner::shutdown() {
   }
   sup_.stop("avr", 2.0);
   sup_.stop_all(2.0);
+  close_gate();
   // Every child has stopped, so all they sent is on our socket: once our
   // own barrier message comes back, it is in the record too.
   if (bus_) {

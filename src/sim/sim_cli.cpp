@@ -1,6 +1,11 @@
 #include "sim_cli.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 #include "echorig/bridge/channels.hpp"
 #include "echorig/cli.hpp"
@@ -59,9 +64,31 @@ void add_sim_flags(CLI::App& app, SimOptions& o) {
                  "awaited WHEEL_CMD (0 = never)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--start-gate", o.start_gate,
+                 "before opening LCM, wait until one byte can be read from this FIFO "
+                 "(echorig run starts the sim while the controller starts)");
   app.add_flag("--print-scenario", o.print_scenario,
                "print the effective scenario as YAML and exit");
   app.add_flag("-q,--quiet", o.quiet, "no progress output (errors and warnings only)");
+}
+
+int wait_start_gate(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    std::fprintf(stderr, "echorig-sim: --start-gate: cannot open \"%s\": %s\n", path.c_str(),
+                 std::strerror(errno));
+    return cli::kExitBadInput;
+  }
+  char c = 0;
+  ssize_t n;
+  do {
+    n = ::read(fd, &c, 1);
+  } while (n < 0 && errno == EINTR);
+  ::close(fd);
+  if (n == 1) return 0;
+  std::fprintf(stderr, "echorig-sim: --start-gate %s closed before the start: not starting\n",
+               path.c_str());
+  return cli::kExitRuntime;
 }
 
 int load_sim_scenario(SimOptions& o, Scenario& scn) {

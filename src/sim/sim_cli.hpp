@@ -21,6 +21,7 @@ struct SimOptions {
   std::string state_csv;
   int64_t run_id = 0;              // 0: pick a random one
   double give_up_s = 30.0;
+  std::string start_gate;          // FIFO to read one byte from before LCM opens
   bool print_scenario = false;
   bool quiet = false;
 };
@@ -35,6 +36,10 @@ int load_sim_scenario(SimOptions& o, Scenario& out);
 // "echorig-sim: scenario ..." and "echorig-sim: run finished ..." lines.
 std::string start_line(const Scenario& s, const SimNode& node, const std::string& url);
 std::string end_line(const SimNode& node);
+// --start-gate: blocks until one byte can be read from the FIFO. Returns 0,
+// or the exit status after printing why (cannot open it: 2; closed without
+// the byte, i.e. whoever was to start the run gave up: 1).
+int wait_start_gate(const std::string& path);
 
 }  // namespace sim
 }  // namespace echorig

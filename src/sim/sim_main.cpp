@@ -42,6 +42,12 @@ int main(int argc, char** argv) {
                  o.state_csv.c_str(), std::strerror(errno));
     return cli::kExitBadInput;
   }
+  if (!o.start_gate.empty()) {
+    if (const int rc = sim::wait_start_gate(o.start_gate)) {
+      if (csv) std::fclose(csv);
+      return rc;
+    }
+  }
   const std::string url = bridge::resolve_lcm_url(o.lcm_url.c_str());
   lcm::LCM lcm(url);
   if (!lcm.good()) {

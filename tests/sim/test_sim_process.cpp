@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -554,4 +555,49 @@ TEST(SimProcess, ControllerStartingAfterTheSimStillGetsTickZero) {
   ASSERT_TRUE(client.states.count(1));
   EXPECT_EQ(client.states[1].applied.left_pulse_us, kForward.left_pulse_us);
   EXPECT_EQ(client.events.back().detail, "duration");
+}
+
+namespace {
+// Opens the write end of a FIFO once a reader has it open (bounded wait).
+int open_writer_when_read(const std::string& fifo) {
+  for (int i = 0; i < 1000; ++i) {
+    const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+    if (fd >= 0 || errno != ENXIO) return fd;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return -1;
+}
+}  // namespace
+
+TEST(SimProcess, StartGateHoldsTheSimUntilItsByteAndAClosedGateEndsIt) {
+  const int port = 17611;
+  TempDir dir;
+  const std::string scn = dir.write("gated.yaml", "name: gated\nsim: {duration: 0.5}\n");
+  const std::string fifo = dir.file("start");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  Client client(port);
+  ASSERT_TRUE(client.good());
+  SimProcess sim(dir, {scn, "--lcm-url", url_for(port), "--start-gate", fifo, "--quiet"});
+  const int w = open_writer_when_read(fifo);  // the sim is at its gate
+  ASSERT_GE(w, 0);
+  EXPECT_FALSE(client.run_until([&] { return !client.frames.empty(); }, 0.3))
+      << "published before its gate opened";
+  ASSERT_EQ(::write(w, "1", 1), 1);
+  ASSERT_TRUE(client.run(answer_always(kForward), 30.0)) << sim.stderr_text();
+  ::close(w);
+  EXPECT_EQ(sim.wait(10.0), 0) << sim.stderr_text();
+  EXPECT_TRUE(client.frames.count(0));
+  EXPECT_EQ(client.events.back().detail, "duration");
+
+  // The one who was to open it gives up: the sim does not start.
+  SimProcess sim2(dir, {scn, "--lcm-url", url_for(port), "--start-gate", fifo, "--quiet"});
+  const int w2 = open_writer_when_read(fifo);
+  ASSERT_GE(w2, 0);
+  ::close(w2);
+  EXPECT_EQ(sim2.wait(10.0), 1);
+  EXPECT_NE(sim2.stderr_text().find("closed before the start"), std::string::npos)
+      << sim2.stderr_text();
+
+  SimProcess sim3(dir, {scn, "--lcm-url", url_for(port), "--start-gate", dir.file("none")});
+  EXPECT_EQ(sim3.wait(10.0), 2);
 }

@@ -71,6 +71,9 @@ class Adapter {
     while (!g_signal && !finished_) {
       if (!on_clock()) return kExitBadInput;
       drain();
+      // A new link state goes out at once: echorig run starts the sim on
+      // "running", and waiting for the next periodic HIL_STATS delayed it.
+      if (core_.state() != stats_state_) publish_stats();
       write_some();
       if (!wait_and_read()) return kExitFatal;
     }
@@ -277,6 +280,7 @@ class Adapter {
   }
 
   void publish_stats() {
+    stats_state_ = core_.state();
     bridge::HilStats s = core_.stats();
     s.utime = wall_us();
     s.connected = fd_ >= 0;
@@ -375,6 +379,7 @@ class Adapter {
   bool open_fail_logged_ = false;
   int64_t next_lcm_log_ = 0;
   int64_t next_stats_ = 0;
+  echorig::hil::LinkState stats_state_ = echorig::hil::LinkState::Disconnected;
   int64_t next_open_ = 0;
   std::vector<uint8_t> txbuf_;
 };

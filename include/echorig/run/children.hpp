@@ -67,6 +67,10 @@ struct PlannedChild {
   double ready_timeout_s = 0.0;
   bool ready_required = false;      // true: not ready in time is a failure
   std::string pty_link;             // Ready::PtyLink: the path
+  // A FIFO the child waits on before it starts (its argv names it): it is
+  // spawned before the others, so its start-up overlaps theirs, and let go
+  // when its turn comes. Empty: spawned at its turn.
+  std::string start_gate;
 };
 
 // The programs a run of `kind` needs (the sim included).
