@@ -128,6 +128,11 @@ void CoSim::hook_pins() {
 uint64_t CoSim::cycle() const { return board_->cycle(); }
 uint8_t CoSim::peek(uint16_t addr) const { return board_->peek(addr); }
 
+void CoSim::poke(uint16_t addr, uint8_t v) {
+  avr_t* avr = board_->raw();
+  if (addr > avr->ioend && addr <= avr->ramend) avr->data[addr] = v;
+}
+
 // simavr's UART takes any byte whatever its baud rate; a real receiver at
 // another rate reads garbage. Within the ATmega162 datasheet's recommended
 // receiver error for 8N1 (2 %) the byte is received, else it is lost.

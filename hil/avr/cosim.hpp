@@ -119,6 +119,9 @@ class CoSim {
   uint64_t encoder_pulses_driven(int side) const { return driven_rises_[side]; }
   /// A byte of the chip's data space (registers, SRAM).
   uint8_t peek(uint16_t addr) const;
+  /// Writes a byte of SRAM (tests: a firmware setting it has no command
+  /// for); between two instructions, so the firmware never sees half of it.
+  void poke(uint16_t addr, uint8_t v);
   /// The World's cumulative encoder counts at the last step (left, right).
   int32_t world_ticks(int side) const { return side == 0 ? world_left_ : world_right_; }
   /// The firmware's encoder counts read from its RAM (nullopt: symbols not

@@ -368,7 +368,7 @@ void fw_app_init(fw_app_t *a, uint8_t board_kind) {
   /* the first HELLO is answered at once */
   a->last_hello_us = (uint32_t)(a->now_us - (uint32_t)FW_HELLO_MIN_INTERVAL_US);
 #if ECHORIG_FW_ROBOT
-  fw_sonar_init(&a->sonar, 0, 0, 0); /* default: all six every 50 ms */
+  fw_sonar_init(&a->sonar, 0, 0, 0); /* the default grouped schedule */
   fw_compass_init(&a->compass);
   a->next_step_us = a->now_us;
 #endif

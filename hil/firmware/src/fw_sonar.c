@@ -3,31 +3,38 @@
 
 #define ALL_SONARS ((uint8_t)((1u << FW_SONAR_N) - 1u))
 
-static void defaults(fw_sonar_t *s) {
-  uint8_t i;
-  s->groups[0] = ALL_SONARS;
-  for (i = 1; i < FW_SONAR_MAX_GROUPS; ++i) s->groups[i] = 0;
-  s->n_groups = 1;
-  s->interval_us = FW_SONAR_MIN_INTERVAL_US;
+/* The sim's cross-talk free groups: U1+U5, U2+U6, U3+U4. */
+static const uint8_t default_groups[3] = {0x11u, 0x22u, 0x0Cu};
+
+static uint32_t min_gap(uint8_t n_groups) {
+  return n_groups == 1u ? FW_SONAR_SRF05_PERIOD_US : FW_SONAR_MIN_GAP_US;
+}
+
+static int valid(const uint8_t *groups, uint8_t n_groups, uint32_t interval_us) {
+  uint8_t i, seen = 0;
+  if (groups == 0 || n_groups < 1u || n_groups > FW_SONAR_MAX_GROUPS) return 0;
+  if (interval_us < min_gap(n_groups)) return 0;
+  for (i = 0; i < n_groups; ++i) {
+    if (groups[i] == 0u || (groups[i] & (uint8_t)~ALL_SONARS) != 0u) return 0;
+    if (groups[i] & seen) return 0; /* a sonar in two groups */
+    seen |= groups[i];
+  }
+  return 1;
 }
 
 int fw_sonar_init(fw_sonar_t *s, const uint8_t *groups, uint8_t n_groups,
                   uint32_t interval_us) {
   uint8_t i;
-  int ok = groups != 0 && n_groups >= 1u && n_groups <= FW_SONAR_MAX_GROUPS &&
-           interval_us >= FW_SONAR_MIN_INTERVAL_US;
-  for (i = 0; ok && i < n_groups; ++i) {
-    if (groups[i] == 0u || (groups[i] & (uint8_t)~ALL_SONARS) != 0u) ok = 0;
+  int ok = valid(groups, n_groups, interval_us);
+  if (!ok) {
+    groups = default_groups;
+    n_groups = (uint8_t)sizeof default_groups;
+    interval_us = FW_SONAR_DEFAULT_INTERVAL_US;
   }
-  if (ok) {
-    for (i = 0; i < FW_SONAR_MAX_GROUPS; ++i)
-      s->groups[i] = i < n_groups ? groups[i] : 0u;
-    s->n_groups = n_groups;
-    s->interval_us = interval_us;
-  } else {
-    defaults(s);
-  }
-  s->timeout_us = FW_SONAR_TIMEOUT_US;
+  for (i = 0; i < FW_SONAR_MAX_GROUPS; ++i) s->groups[i] = i < n_groups ? groups[i] : 0u;
+  s->n_groups = n_groups;
+  s->interval_us = interval_us;
+  s->gap_us = min_gap(n_groups);
   s->slot = 0;
   s->started = 0;
   s->active = 0;
@@ -49,12 +56,14 @@ uint8_t fw_sonar_due(const fw_sonar_t *s, uint32_t now_us) {
 }
 
 void fw_sonar_fired(fw_sonar_t *s, uint8_t mask, uint32_t t_us) {
+  /* on the grid, but never closer than gap_us to this actual trigger: a
+   * late slot delays the next one instead of crowding it */
+  uint32_t next = (s->started ? s->next_slot_us : t_us) + s->interval_us;
+  if ((int32_t)(next - (t_us + s->gap_us)) < 0) next = t_us + s->gap_us;
   s->active = (uint8_t)(mask & ALL_SONARS);
   s->risen = 0;
   s->trigger_us = t_us;
-  /* measured from the actual trigger, so any lateness of this slot can
-   * never bring the next ping of a sonar closer than interval_us */
-  s->next_slot_us = t_us + s->interval_us;
+  s->next_slot_us = next;
   s->started = 1;
   s->slot = (uint8_t)((s->slot + 1u) % s->n_groups);
 }
@@ -72,7 +81,7 @@ void fw_sonar_edge(fw_sonar_t *s, uint8_t levels, uint32_t t_us) {
   for (i = 0; i < FW_SONAR_N; ++i) {
     uint8_t bit = (uint8_t)(1u << i);
     if (!(s->active & bit)) continue;
-    if (t_us - s->trigger_us > s->timeout_us) {
+    if (t_us - s->trigger_us > FW_SONAR_TIMEOUT_US) {
       finish(s, i, FW_SONAR_NO_ECHO); /* edge came too late */
     } else if ((levels & bit) && !(s->risen & bit)) {
       s->rise_us[i] = t_us;
@@ -86,7 +95,7 @@ void fw_sonar_edge(fw_sonar_t *s, uint8_t levels, uint32_t t_us) {
 
 void fw_sonar_tick(fw_sonar_t *s, uint32_t now_us) {
   uint8_t i;
-  if (s->active == 0u || now_us - s->trigger_us <= s->timeout_us) return;
+  if (s->active == 0u || now_us - s->trigger_us <= FW_SONAR_TIMEOUT_US) return;
   for (i = 0; i < FW_SONAR_N; ++i)
     if (s->active & (1u << i)) finish(s, i, FW_SONAR_NO_ECHO);
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -16,6 +17,7 @@
 
 #include "board.hpp"
 #include "cosim.hpp"
+#include "echorig/geometry.hpp"
 #include "echorig/report/report.hpp"
 #include "echorig/scenario_io.hpp"
 #include "echorig/sweep/run_case.hpp"
@@ -120,7 +122,7 @@ std::string csv_of(const CoSim& c) {
 void check_triggers(const CoSim& c) {
   for (int i = 0; i < 6; ++i) {
     const auto& st = c.sonar(i).stats();
-    EXPECT_GT(st.pings, 1000u) << "U" << i + 1;
+    EXPECT_GT(st.pings, 700u) << "U" << i + 1;  // once per 100 ms
     EXPECT_EQ(st.short_triggers, 0u) << "U" << i + 1;
     EXPECT_EQ(st.ignored_busy, 0u) << "U" << i + 1;
     EXPECT_GE(st.min_trigger_us, 10.0) << "U" << i + 1;  // SRF05: >= 10 us
@@ -147,7 +149,7 @@ void check_echo_pins(const CoSim& c, double us_per_cm) {
     ASSERT_NEAR(width, want, 1.0) << "U" << p.sensor + 1 << " ping at cycle " << p.trigger_fall;
     ++checked;
   }
-  EXPECT_GT(checked, 6000);
+  EXPECT_GT(checked, 4000);  // six sonars, one ping each per 100 ms
 }
 
 // What the firmware measured (its fw_sonar echo_us): the World's width to
@@ -172,7 +174,7 @@ void check_firmware_echoes(const Observed& o) {
   }
   std::printf("firmware echo widths: %d echoes, %d off by more than 1 us, worst %d us\n", echo,
               off_by_more, worst);
-  EXPECT_GT(echo, 2000);
+  EXPECT_GT(echo, 1000);
   EXPECT_LE(worst, 15) << "the interrupt latency bound (the handlers back to back)";
   EXPECT_LE(off_by_more * 10, echo) << "more than 10 % off by more than 1 us";
 }
@@ -337,6 +339,107 @@ TEST(AvrCoSim, ACompassAtAnotherBaudRateIsNotHeard) {
   const auto& last = cs->recorder().rows().rbegin()->second;
   EXPECT_EQ(last.x, 0.0);
   EXPECT_EQ(last.y, -1.3);
+}
+
+}  // namespace
+
+namespace {
+
+// Cross-talk at pin level, with the echo model (which models it): the
+// robot at rest next to a wall 15 degrees from parallel on its right, U5
+// (rear right) 0.3 m from it; U3's ping mirrored in the wall reaches U5
+// after 0.5832 m of path (docs/sonar.md, tests/core/test_sonar_echo_world).
+echorig::Scenario wall_on_the_right() {
+  echorig::Scenario s = echorig::default_scenario();
+  s.obstacles.clear();
+  s.start = {0.0, 0.0, 0.0};
+  s.target.center = {50.0, 50.0};
+  s.sonar.model = echorig::SonarModel::Echo;
+  s.sonar.noise_frac = 0.0;
+  s.sim.duration = 1.0;
+  const echorig::SonarMount u5 = s.sonar.mounts[4];
+  const double psi = 15.0 * M_PI / 180.0;
+  const echorig::Vec2 n{-std::sin(psi), std::cos(psi)}, d{std::cos(psi), std::sin(psi)};
+  const echorig::Vec2 p0 = echorig::Vec2{u5.x, u5.y} - 0.3 * n;
+  echorig::Obstacle wall;
+  wall.type = echorig::ObstacleType::Wall;
+  wall.points = {p0 - 3.0 * d, p0 + 3.0 * d};
+  s.obstacles.push_back(wall);
+  return s;
+}
+
+struct AtRest {
+  std::vector<double> u5_range;       // the World's reading of each U5 ping
+  std::vector<double> u5_echo_us;     // its echo pulse on PA4
+  std::vector<uint8_t> groups_fired;  // the sensors of each ping instant
+};
+
+// The firmware as built (its grouped schedule), or with its schedule set to
+// one group of all six every 50 ms in its RAM at its first ping (what the
+// robot firmware did before). The compass talks at another baud rate, so
+// the firmware never steps and the robot stays at rest (it pings all the
+// same): every ping is taken at the start pose.
+AtRest at_rest(bool all_six) {
+  const auto off = read_offsets();
+  const auto app = echorig::avr::find_data_symbol(ECHORIG_FW_ROBOT_ELF, "app");
+  EXPECT_TRUE(app);
+  CoSim::Options o;
+  o.elf = ECHORIG_FW_ROBOT_ELF;
+  o.scenario = wall_on_the_right();
+  o.quiet = true;
+  o.compass.baud = 4800.0;
+  CoSim* self = nullptr;
+  bool poked = !all_six;
+  o.observe = [&](const CoSim&, Hook h, int) {
+    if (poked || h != Hook::Ping || !self || !app) return;
+    auto at = [&](const char* name) { return static_cast<uint16_t>(*app + off.at(name)); };
+    self->poke(at("sonar_groups"), 0x3F);
+    self->poke(at("sonar_n_groups"), 1);
+    self->poke(at("sonar_slot"), 0);
+    for (int k = 0; k < 4; ++k) {  // 50000 us, little-endian
+      self->poke(static_cast<uint16_t>(at("sonar_interval_us") + k), static_cast<uint8_t>(50000u >> (8 * k)));
+      self->poke(static_cast<uint16_t>(at("sonar_gap_us") + k), static_cast<uint8_t>(50000u >> (8 * k)));
+    }
+    poked = true;
+  };
+  std::string err;
+  auto cs = CoSim::create(o, &err);
+  EXPECT_TRUE(cs) << err;
+  AtRest r;
+  if (!cs) return r;
+  self = cs.get();
+  EXPECT_EQ(cs->run(&err), 0) << err;
+  EXPECT_TRUE(cs->commands().empty());  // never stepped: at rest
+  uint64_t last_fall = 0;
+  for (const auto& p : cs->pings()) {
+    if (p.trigger_fall != last_fall) r.groups_fired.push_back(0);
+    last_fall = p.trigger_fall;
+    r.groups_fired.back() = static_cast<uint8_t>(r.groups_fired.back() | (1u << p.sensor));
+    if (p.sensor == 4) r.u5_range.push_back(p.range_m);
+  }
+  for (const auto& e : cs->echo_pulses())
+    if (e.sensor == 4)
+      r.u5_echo_us.push_back(echorig::avr::cycles_to_us(e.fall - e.rise, cs->frequency()));
+  return r;
+}
+
+TEST(AvrCoSim, AllSixAtOnceHearEachOtherNextToAWallTheFirmwaresGroupsDoNot) {
+  if (!have_firmware()) ECHORIG_HIL_SKIP("robot-mode firmware not built (" ECHORIG_FW_ROBOT_ELF ")");
+  const AtRest grouped = at_rest(false), all = at_rest(true);
+  // the firmware's own schedule: U1+U5, U2+U6, U3+U4 in turn
+  ASSERT_GE(grouped.groups_fired.size(), 9u);
+  const uint8_t groups[3] = {0x11, 0x22, 0x0C};
+  for (size_t i = 0; i < grouped.groups_fired.size(); ++i)
+    EXPECT_EQ(grouped.groups_fired[i], groups[i % 3]) << i;
+  ASSERT_GE(grouped.u5_range.size(), 3u);
+  for (double r : grouped.u5_range) EXPECT_NEAR(r, 0.3, 1e-3);  // its own echo
+  for (double w : grouped.u5_echo_us) EXPECT_NEAR(w, 1800.0, 1.0);  // 0.3 m x 60 us/cm
+  // all six at once: U3's ping through the wall comes first
+  ASSERT_GE(all.groups_fired.size(), 9u);
+  for (size_t i = 1; i < all.groups_fired.size(); ++i) EXPECT_EQ(all.groups_fired[i], 0x3F) << i;
+  ASSERT_GE(all.u5_range.size(), 9u);
+  for (size_t i = 1; i < all.u5_range.size(); ++i) EXPECT_NEAR(all.u5_range[i], 0.2916, 1e-3) << i;
+  for (size_t i = 1; i < all.u5_echo_us.size(); ++i) EXPECT_NEAR(all.u5_echo_us[i], 1750.0, 1.0) << i;
 }
 
 }  // namespace

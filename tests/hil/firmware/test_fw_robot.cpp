@@ -92,9 +92,26 @@ TEST_F(FwRobot, StepsOncePerPeriodOnItsOwnSensors) {
     EXPECT_EQ(c.out.step, want.step) << c.tick;
     EXPECT_NE(c.flags & HIL_FLAG_ROBOT_MODE, 0);
   }
-  // the SRF05 limit held throughout: one ping per 50 ms per sensor
+  // the SRF05 limit held throughout: one ping per 50 ms per sensor; the
+  // groups are disjoint and the next one fires after the last one's window
   const auto& tr = fake::board().triggers;
-  for (size_t i = 1; i < tr.size(); ++i) EXPECT_GE(tr[i].t_us - tr[i - 1].t_us, 50000u);
+  for (int b = 0; b < 6; ++b) {
+    const uint32_t* last = nullptr;
+    int pings = 0;
+    for (const auto& t : tr) {
+      if (!(t.mask & (1u << b))) continue;
+      if (last) {
+        EXPECT_GE(t.t_us - *last, 50000u) << "U" << b + 1;
+      }
+      last = &t.t_us;
+      ++pings;
+    }
+    EXPECT_GE(pings, 19) << "U" << b + 1;  // once per 100 ms control period
+  }
+  for (size_t i = 1; i < tr.size(); ++i) {
+    EXPECT_GE(tr[i].t_us - tr[i - 1].t_us, FW_SONAR_MIN_GAP_US);
+    EXPECT_EQ(tr[i].mask & tr[i - 1].mask, 0);
+  }
 }
 
 TEST_F(FwRobot, CompassSilenceStopsTheRobot) {

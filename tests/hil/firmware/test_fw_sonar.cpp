@@ -61,40 +61,69 @@ struct Sim {
   }
 };
 
-TEST(FwSonar, DefaultFiresAllSixEvery50ms) {
-  Sim sim;
-  ASSERT_EQ(fw_sonar_init(&sim.s, nullptr, 0, 0), -1);  // bad input -> defaults
-  EXPECT_EQ(sim.s.n_groups, 1);
-  EXPECT_EQ(sim.s.groups[0], 0x3F);
-  EXPECT_EQ(sim.s.interval_us, 50000u);
-  sim.run_until(1000 + 1000000);
-  ASSERT_GE(sim.fired.size(), 19u);
-  ASSERT_LE(sim.fired.size(), 20u);
-  for (size_t i = 1; i < sim.fired.size(); ++i) {
-    EXPECT_EQ(sim.fired[i].second, 0x3F);
-    uint32_t gap = sim.fired[i].first - sim.fired[i - 1].first;
-    EXPECT_GE(gap, 50000u);
-    EXPECT_LE(gap, 50200u);  // at most one loop pass late
-  }
+// All six at once, one ping per 50 ms: still a valid schedule (the timing
+// tests below use it to see six echoes per ping).
+const uint8_t kAllSix[1] = {0x3F};
+void init_all_six(fw_sonar_t* s) { ASSERT_EQ(fw_sonar_init(s, kAllSix, 1, 50000), 0); }
+
+// Every trigger of a sonar, in order.
+std::map<int, std::vector<uint32_t>> pings_per_sonar(const Sim& sim) {
+  std::map<int, std::vector<uint32_t>> by;
+  for (const auto& [t, m] : sim.fired)
+    for (int b = 0; b < 6; ++b)
+      if (m & (1 << b)) by[b].push_back(t);
+  return by;
 }
 
-TEST(FwSonar, GroupsFireInTurnAndNoSonarTwiceWithin50ms) {
+TEST(FwSonar, DefaultFiresTheCrossTalkFreeGroupsEachSonarOncePer100ms) {
   Sim sim;
-  const uint8_t groups[3] = {0x03, 0x0C | 0x01, 0x30};  // U1 in two adjacent groups
-  ASSERT_EQ(fw_sonar_init(&sim.s, groups, 3, 50000), 0);
-  // slow loop passes (3 ms) make slots late: the 50 ms rule must still hold
-  sim.run_until(2000000, 3000);
-  ASSERT_GE(sim.fired.size(), 30u);
-  std::map<int, uint32_t> last;
-  for (size_t i = 0; i < sim.fired.size(); ++i) {
-    EXPECT_EQ(sim.fired[i].second, groups[i % 3]) << i;
-    for (int b = 0; b < 6; ++b) {
-      if (!(sim.fired[i].second & (1 << b))) continue;
-      if (last.count(b)) {
-        EXPECT_GE(sim.fired[i].first - last[b], 50000u) << "U" << b + 1;
-      }
-      last[b] = sim.fired[i].first;
+  ASSERT_EQ(fw_sonar_init(&sim.s, nullptr, 0, 0), -1);  // bad input -> defaults
+  ASSERT_EQ(sim.s.n_groups, 3);
+  // U1+U5, U2+U6, U3+U4: the sim's sonar_crosstalk_free_groups()
+  EXPECT_EQ(sim.s.groups[0], 0x11);
+  EXPECT_EQ(sim.s.groups[1], 0x22);
+  EXPECT_EQ(sim.s.groups[2], 0x0C);
+  EXPECT_EQ(sim.s.interval_us, 33333u);
+  for (int i = 0; i < 6; ++i) sim.width[i] = 29000;  // long echoes: windows nearly full
+  sim.run_until(1000 + 1000000);
+  ASSERT_GE(sim.fired.size(), 29u);
+  ASSERT_LE(sim.fired.size(), 31u);
+  for (size_t i = 1; i < sim.fired.size(); ++i) {
+    EXPECT_EQ(sim.fired[i].second, sim.s.groups[i % 3]);
+    const uint32_t gap = sim.fired[i].first - sim.fired[i - 1].first;
+    // the previous group's windows (delay + echo) closed before this ping
+    EXPECT_GE(gap, sim.delay_us + 29000u) << i;
+    EXPECT_GE(gap, FW_SONAR_MIN_GAP_US) << i;
+    EXPECT_LE(gap, 33333u + 200u) << i;  // the grid, at most one loop pass late
+  }
+  for (const auto& [b, ts] : pings_per_sonar(sim)) {
+    ASSERT_GE(ts.size(), 9u) << "U" << b + 1;
+    for (size_t i = 1; i < ts.size(); ++i) {
+      EXPECT_GE(ts[i] - ts[i - 1], 99900u) << "U" << b + 1;
+      EXPECT_LE(ts[i] - ts[i - 1], 100200u) << "U" << b + 1;
     }
+  }
+  // on the grid: 30 slots take 30 x 33.333 ms, not 30 x (33.333 ms + lateness)
+  EXPECT_LE(sim.fired.back().first - sim.fired.front().first, 29u * 33333u + 200u);
+}
+
+TEST(FwSonar, LateSlotsSlipTheGridAndNoSonarPingsTwiceWithin50ms) {
+  for (const int n : {1, 2, 3}) {
+    Sim sim;
+    const uint8_t groups[3] = {0x03, 0x0C, 0x30};
+    const uint32_t interval = n == 1 ? 50000u : 31000u;  // the least each allows
+    ASSERT_EQ(fw_sonar_init(&sim.s, groups, static_cast<uint8_t>(n), interval), 0);
+    // slow loop passes (3 ms) make slots late: the rules must still hold
+    sim.run_until(2000000, 3000);
+    ASSERT_GE(sim.fired.size(), 30u);
+    for (size_t i = 0; i < sim.fired.size(); ++i) {
+      EXPECT_EQ(sim.fired[i].second, groups[i % n]) << i;
+      if (i > 0) {
+        EXPECT_GE(sim.fired[i].first - sim.fired[i - 1].first, interval) << i;
+      }
+    }
+    for (const auto& [b, ts] : pings_per_sonar(sim))
+      for (size_t i = 1; i < ts.size(); ++i) EXPECT_GE(ts[i] - ts[i - 1], 50000u) << "U" << b + 1;
   }
 }
 
@@ -103,18 +132,24 @@ TEST(FwSonar, BadConfigurationIsRefused) {
   const uint8_t g_ok[1] = {0x01};
   const uint8_t g_zero[2] = {0x01, 0x00};
   const uint8_t g_bits[1] = {0x40};
-  EXPECT_EQ(fw_sonar_init(&s, g_ok, 1, 49999), -1);
+  const uint8_t g_two[2] = {0x03, 0x0C};
+  const uint8_t g_overlap[2] = {0x03, 0x06};  // U2 in both
+  EXPECT_EQ(fw_sonar_init(&s, g_ok, 1, 49999), -1);  // one group: 50 ms per sonar
+  EXPECT_EQ(fw_sonar_init(&s, g_two, 2, 30999), -1);  // inside the last window
+  EXPECT_EQ(fw_sonar_init(&s, g_overlap, 2, 50000), -1);
   EXPECT_EQ(fw_sonar_init(&s, g_zero, 2, 50000), -1);
   EXPECT_EQ(fw_sonar_init(&s, g_bits, 1, 50000), -1);
   EXPECT_EQ(fw_sonar_init(&s, g_ok, 7, 50000), -1);
-  EXPECT_EQ(s.groups[0], 0x3F);  // left at the default
+  EXPECT_EQ(s.groups[0], 0x11);  // left at the default
   EXPECT_EQ(fw_sonar_init(&s, g_ok, 1, 60000), 0);
   EXPECT_EQ(s.interval_us, 60000u);
+  EXPECT_EQ(fw_sonar_init(&s, g_two, 2, 31000), 0);
+  EXPECT_EQ(s.gap_us, FW_SONAR_MIN_GAP_US);
 }
 
 TEST(FwSonar, EchoWidthsAreTimedToTheMicrosecond) {
   Sim sim;
-  fw_sonar_init(&sim.s, nullptr, 0, 0);
+  init_all_six(&sim.s);
   const uint32_t w[6] = {100, 1234, 6000, 17777, 24999, 29000};
   for (int i = 0; i < 6; ++i) sim.width[i] = w[i];
   sim.delay_us = 450;
@@ -128,7 +163,7 @@ TEST(FwSonar, EchoWidthsAreTimedToTheMicrosecond) {
 
 TEST(FwSonar, NoEchoWithin30msIsNoEcho) {
   Sim sim;
-  fw_sonar_init(&sim.s, nullptr, 0, 0);
+  init_all_six(&sim.s);
   sim.width[0] = 0;      // never rises
   sim.width[1] = 31000;  // falls after the 30 ms window
   sim.width[2] = 2000;   // normal
@@ -155,7 +190,7 @@ TEST(FwSonar, NoEchoWithin30msIsNoEcho) {
 
 TEST(FwSonar, EchoAcrossTimerWrapIsTimedRight) {
   fw_sonar_t s{};
-  fw_sonar_init(&s, nullptr, 0, 0);
+  init_all_six(&s);
   const uint32_t t0 = 0xFFFFFFFFu - 5000u;  // board_micros() wraps mid-echo
   ASSERT_EQ(fw_sonar_due(&s, t0), 0x3F);
   fw_sonar_fired(&s, 0x3F, t0);
