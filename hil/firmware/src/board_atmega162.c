@@ -58,34 +58,71 @@ void board_early_init(void) {
  * (y * 7282) >> 16 exactly for y < 5625. */
 static volatile uint32_t t3_base_us; /* us at the last compare interrupt */
 
-ISR(TIMER3_COMPA_vect) { t3_base_us += FW_TB_PERIOD_US; }
+/* Robot mode: the echo edges' timestamps must not wait for another
+ * handler, so every other handler lets the pin-change interrupt in at
+ * once. Flag-cleared sources (timers, INT0) simply run with interrupts on
+ * (ISR_NOBLOCK); a level-triggered USART source is masked first and
+ * unmasked on the way out (NESTING_ISR), or it would re-enter itself. HIL
+ * mode has no echoes and keeps plain handlers. */
+#if ECHORIG_FW_ROBOT
+#define EDGE_FAIR ISR_NOBLOCK
+#define NESTING_ISR(vect, reg, bit, body)                                    \
+  void body(void) __attribute__((signal, used, externally_visible));        \
+  ISR(vect, ISR_NAKED) {                                                     \
+    __asm__ __volatile__("cbi %0, %1\n\tsei\n\tjmp " #body ::"I"(_SFR_IO_ADDR(reg)), \
+                         "I"(bit));                                          \
+  }                                                                          \
+  void body(void)
+#define NESTING_END(reg, bit) \
+  do {                        \
+    cli();                    \
+    reg |= (uint8_t)(1 << (bit)); \
+  } while (0)
+#else
+#define EDGE_FAIR ISR_BLOCK
+#define NESTING_ISR(vect, reg, bit, body) ISR(vect)
+#define NESTING_END(reg, bit) \
+  do {                        \
+  } while (0)
+#endif
 
-/* The time base's raw state, read with interrupts off: a handful of
- * cycles. The conversion to us (a multiply and long shifts, some 300
- * cycles) is done afterwards with interrupts on, so no interrupt -- above
- * all the echo pin-change one, whose latency is the echo timing's error --
- * waits for it. */
+ISR(TIMER3_COMPA_vect, EDGE_FAIR) { t3_base_us += FW_TB_PERIOD_US; }
+
+/* TCNT3 with interrupts off for its two byte reads only (a handler reading
+ * it in between would overwrite the high byte latched in TEMP). */
+static inline __attribute__((always_inline)) uint16_t tcnt3(void) {
+  uint8_t sreg = SREG;
+  uint16_t t;
+  cli();
+  t = TCNT3;
+  SREG = sreg;
+  return t;
+}
+
+/* The time base's state (main-loop context only), without holding
+ * interrupts off: t3_base_us changes only in its handler, which always
+ * changes the low byte (+5000 = +0x1388), so a read that a handler
+ * interrupted is seen and repeated. A compare match not yet serviced with
+ * TCNT3 already past it counts. */
 typedef struct {
-  uint32_t base; /* us at the last compare interrupt (wrap included) */
+  uint32_t base; /* us at the last compare (wrap included) */
   uint16_t t;    /* TCNT3 */
 } tb_raw_t;
 
-static inline __attribute__((always_inline)) void tb_read_locked(tb_raw_t *r) {
-  r->t = TCNT3;
-  r->base = t3_base_us;
-  if ((ETIFR & (1 << OCF3A)) && r->t < (FW_TB_PERIOD_TICKS / 2u))
-    r->base += FW_TB_PERIOD_US; /* wrapped, interrupt not yet serviced */
+static void tb_read(tb_raw_t *r) {
+  uint8_t pending;
+  do {
+    r->base = t3_base_us;
+    r->t = tcnt3();
+    pending = (uint8_t)(ETIFR & (1 << OCF3A));
+  } while ((uint8_t)r->base != *(volatile uint8_t *)&t3_base_us);
+  if (pending && r->t < (FW_TB_PERIOD_TICKS / 2u)) r->base += FW_TB_PERIOD_US;
 }
 
-static uint32_t tb_us(const tb_raw_t *r) { return r->base + fw_tb_ticks_to_us(r->t); }
-
 uint32_t board_micros(void) {
-  uint8_t sreg = SREG;
   tb_raw_t r;
-  cli();
-  tb_read_locked(&r);
-  SREG = sreg;
-  return tb_us(&r);
+  tb_read(&r);
+  return r.base + fw_tb_ticks_to_us(r.t);
 }
 
 /* ------------------------------------------------------------ host link */
@@ -101,26 +138,28 @@ static volatile uint8_t rx_buf[RX_SIZE], tx_buf[TX_SIZE];
 static volatile uint8_t rx_head, rx_tail, tx_head, tx_tail;
 static volatile uint16_t rx_lost;
 
-ISR(USART0_RXC_vect) {
+NESTING_ISR(USART0_RXC_vect, UCSR0B, RXCIE0, __vector_nesting_usart0_rx) {
   uint8_t st = UCSR0A;
   uint8_t b = UDR0;
   uint8_t next = (uint8_t)((rx_head + 1u) & (RX_SIZE - 1u));
   if ((st & (1 << DOR0)) && rx_lost != 0xFFFFu) ++rx_lost;
   if (next == rx_tail) {
     if (rx_lost != 0xFFFFu) ++rx_lost;
-    return;
+  } else {
+    rx_buf[rx_head] = b;
+    rx_head = next;
   }
-  rx_buf[rx_head] = b;
-  rx_head = next;
+  NESTING_END(UCSR0B, RXCIE0);
 }
 
-ISR(USART0_UDRE_vect) {
+NESTING_ISR(USART0_UDRE_vect, UCSR0B, UDRIE0, __vector_nesting_usart0_udre) {
   if (tx_tail == tx_head) {
     UCSR0B &= (uint8_t)~(1 << UDRIE0);
     return;
   }
   UDR0 = tx_buf[tx_tail];
   tx_tail = (uint8_t)((tx_tail + 1u) & (TX_SIZE - 1u));
+  NESTING_END(UCSR0B, UDRIE0);
 }
 
 uint16_t board_serial_read(uint8_t *buf, uint16_t max) {
@@ -158,9 +197,9 @@ uint16_t board_serial_write(const uint8_t *buf, uint16_t n) {
 
 uint16_t board_serial_overruns(void) {
   uint16_t v;
-  cli();
-  v = rx_lost;
-  sei();
+  do {
+    v = rx_lost;
+  } while (v != rx_lost); /* changed by the RX handler meanwhile */
   return v;
 }
 
@@ -190,11 +229,10 @@ void board_servo_set_us(uint16_t left_us, uint16_t right_us) {
      * i.e. OCR1x + 1 timer ticks */
     uint16_t a = us_to_ocr(left_us);
     uint16_t b = us_to_ocr(right_us);
-    uint8_t sreg = SREG;
-    cli(); /* 16-bit writes use the shared TEMP register */
+    /* 16-bit writes go through Timer1's TEMP register, which no handler
+     * touches: no need to hold interrupts off */
     OCR1A = a; /* double-buffered: takes effect at the next BOTTOM */
     OCR1B = b;
-    SREG = sreg;
   }
 }
 
@@ -202,38 +240,46 @@ void board_servo_set_us(uint16_t left_us, uint16_t right_us) {
 static volatile uint32_t enc_left_hi; /* Timer0 overflows << 8 */
 static volatile uint32_t enc_right;
 
-ISR(TIMER0_OVF_vect) { enc_left_hi += 256u; }
-ISR(INT0_vect) { ++enc_right; }
+ISR(TIMER0_OVF_vect, EDGE_FAIR) { enc_left_hi += 256u; }
+ISR(INT0_vect, EDGE_FAIR) { ++enc_right; }
 
+/* Without holding interrupts off: each handler changes one byte that is
+ * always re-read (the second byte of enc_left_hi, the low byte of
+ * enc_right), so a read a handler interrupted is repeated. */
 void board_encoders_read(int32_t *left, int32_t *right) {
-  uint8_t sreg = SREG;
-  uint8_t t;
-  uint32_t hi;
-  cli();
-  t = TCNT0;
-  hi = enc_left_hi;
-  if ((TIFR & (1 << TOV0)) && t < 0x80u) hi += 256u;
+  uint8_t t, ovf;
+  uint32_t hi, r;
+  do {
+    hi = enc_left_hi;
+    t = TCNT0;
+    ovf = (uint8_t)(TIFR & (1 << TOV0));
+  } while ((uint8_t)(hi >> 8) != ((volatile uint8_t *)&enc_left_hi)[1]);
+  if (ovf && t < 0x80u) hi += 256u; /* overflow not yet counted */
+  do {
+    r = enc_right;
+  } while ((uint8_t)r != *(volatile uint8_t *)&enc_right);
   *left = (int32_t)(hi + t);
-  *right = (int32_t)enc_right;
-  SREG = sreg;
+  *right = (int32_t)r;
 }
 
 /* ------------------------------------------------------------ sonars */
 #if ECHORIG_FW_ROBOT
 #define EDGE_SIZE 8u
 static volatile uint8_t edge_lv[EDGE_SIZE];
-static volatile tb_raw_t edge_t[EDGE_SIZE]; /* converted by the poll */
+static volatile uint16_t edge_t[EDGE_SIZE]; /* TCNT3 at the edge */
 static volatile uint8_t edge_head, edge_tail;
 
+/* The edge's time first: TCNT3 (exact to the timer tick; the constant
+ * entry latency cancels in a width), then the pins. No other state is
+ * read, so a handler this one interrupts can never tear anything. */
 ISR(PCINT0_vect) {
-  uint8_t next = (uint8_t)((edge_head + 1u) & (EDGE_SIZE - 1u));
+  uint16_t t = TCNT3;
   uint8_t lv = (uint8_t)(PINA & 0x3Fu);
-  tb_raw_t r;
-  tb_read_locked(&r);
+  uint8_t h = edge_head;
+  uint8_t next = (uint8_t)((h + 1u) & (EDGE_SIZE - 1u));
   if (next == edge_tail) return; /* full: the ping times out */
-  edge_lv[edge_head] = lv;
-  edge_t[edge_head].base = r.base;
-  edge_t[edge_head].t = r.t;
+  edge_lv[h] = lv;
+  edge_t[h] = t;
   edge_head = next;
 }
 
@@ -247,32 +293,36 @@ uint32_t board_sonar_trigger(uint8_t mask) {
   return t;
 }
 
-uint8_t board_sonar_poll_edge(uint8_t *levels, uint32_t *t_us) {
-  uint8_t ok = 0;
-  tb_raw_t r;
-  cli();
-  if (edge_tail != edge_head) {
-    *levels = edge_lv[edge_tail];
-    r.base = edge_t[edge_tail].base;
-    r.t = edge_t[edge_tail].t;
-    edge_tail = (uint8_t)((edge_tail + 1u) & (EDGE_SIZE - 1u));
-    ok = 1;
-  }
-  sei();
-  if (ok) *t_us = tb_us(&r);
-  return ok;
+/* The edge's period of the time base: the current one if its TCNT3 is not
+ * past the current TCNT3, else the one before. Edges are polled every
+ * main-loop pass, well within the 5 ms period. Single producer (the
+ * handler moves edge_head), single consumer (this, edge_tail): no lock. */
+uint8_t board_sonar_poll_edge(uint8_t *levels, uint32_t *t_e8) {
+  tb_raw_t now;
+  uint16_t t;
+  uint8_t tail = edge_tail;
+  if (tail == edge_head) return 0;
+  *levels = edge_lv[tail];
+  t = edge_t[tail];
+  edge_tail = (uint8_t)((tail + 1u) & (EDGE_SIZE - 1u));
+  tb_read(&now);
+  if (t > now.t) now.base -= FW_TB_PERIOD_US;
+  *t_e8 = (now.base << 3) + fw_tb_ticks_to_e8(t);
+  return 1;
 }
 
 #define CRX_SIZE 16u
 static volatile uint8_t crx_buf[CRX_SIZE];
 static volatile uint8_t crx_head, crx_tail;
 
-ISR(USART1_RXC_vect) {
+NESTING_ISR(USART1_RXC_vect, UCSR1B, RXCIE1, __vector_nesting_usart1_rx) {
   uint8_t b = UDR1;
   uint8_t next = (uint8_t)((crx_head + 1u) & (CRX_SIZE - 1u));
-  if (next == crx_tail) return; /* the parser resyncs at the next '$' */
-  crx_buf[crx_head] = b;
-  crx_head = next;
+  if (next != crx_tail) { /* else lost: the parser resyncs at the next '$' */
+    crx_buf[crx_head] = b;
+    crx_head = next;
+  }
+  NESTING_END(UCSR1B, RXCIE1);
 }
 
 uint16_t board_compass_read(uint8_t *buf, uint16_t max) {
@@ -288,9 +338,9 @@ uint32_t board_sonar_trigger(uint8_t mask) {
   (void)mask;
   return board_micros();
 }
-uint8_t board_sonar_poll_edge(uint8_t *levels, uint32_t *t_us) {
+uint8_t board_sonar_poll_edge(uint8_t *levels, uint32_t *t_e8) {
   (void)levels;
-  (void)t_us;
+  (void)t_e8;
   return 0;
 }
 uint16_t board_compass_read(uint8_t *buf, uint16_t max) {

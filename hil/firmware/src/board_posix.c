@@ -178,9 +178,9 @@ uint32_t board_sonar_trigger(uint8_t mask) {
   return board_micros();
 }
 
-uint8_t board_sonar_poll_edge(uint8_t *levels, uint32_t *t_us) {
+uint8_t board_sonar_poll_edge(uint8_t *levels, uint32_t *t_e8) {
   (void)levels;
-  (void)t_us;
+  (void)t_e8;
   return 0;
 }
 

@@ -2,6 +2,8 @@
  * machine, about 20 bytes of RAM, no line buffer. */
 #include "echorig/fw/fw_compass.h"
 
+#include <stddef.h>
+
 enum { ST_IDLE = 0, ST_BODY = 1, ST_SUM = 2 };
 
 void fw_compass_init(fw_compass_t *c) {
@@ -11,23 +13,35 @@ void fw_compass_init(fw_compass_t *c) {
   c->state = ST_IDLE;
 }
 
-static int hexval(uint8_t b) {
-  if (b >= '0' && b <= '9') return b - '0';
-  if (b >= 'A' && b <= 'F') return b - 'A' + 10;
-  if (b >= 'a' && b <= 'f') return b - 'a' + 10;
-  return -1;
+/* 0..15, or 0xFF for a byte that is no hex digit. */
+static uint8_t hexval(uint8_t b) {
+  uint8_t d = (uint8_t)(b - '0');
+  if (d <= 9u) return d;
+  d = (uint8_t)((b | 0x20u) - 'a'); /* 'A'..'F' and 'a'..'f' */
+  return d <= 5u ? (uint8_t)(d + 10u) : 0xFFu;
+}
+
+/* A digit of the heading field: up to 3 whole, up to 3 decimal digits; of
+ * the decimals the first two are kept (hundredths), which round to 0.1
+ * exactly as all three would. */
+static void heading_digit(fw_compass_t *c, uint8_t d) {
+  if (!c->dot) {
+    if (++c->digits > 3u) c->bad = 1;
+    c->whole = (uint16_t)(c->whole * 10u + d);
+  } else {
+    if (++c->frac > 3u) c->bad = 1;
+    if (c->frac <= 2u) c->hundredths = (uint8_t)(c->hundredths * 10u + d);
+  }
 }
 
 /* One body byte at position c->pos (0-based after '$'). */
 static void body_byte(fw_compass_t *c, uint8_t b) {
-  uint8_t p = c->pos;
+  uint8_t p = c->pos, d = (uint8_t)(b - '0');
   if (c->bad) return;
   if (p < 2u) { /* talker id, e.g. "HC" */
     if (b < 'A' || b > 'Z') c->bad = 1;
-  } else if (p == 2u) {
-    if (b != 'H') c->bad = 1;
-  } else if (p == 3u) {
-    if (b != 'D') c->bad = 1;
+  } else if (p < 4u) {
+    if (b != (uint8_t)"HD"[p - 2u]) c->bad = 1;
   } else if (p == 4u) {
     if (b != 'G' && b != 'M' && b != 'T') c->bad = 1;
   } else if (p == 5u) {
@@ -38,15 +52,8 @@ static void body_byte(fw_compass_t *c, uint8_t b) {
     } else if (b == '.') {
       if (c->dot) c->bad = 1;
       c->dot = 1;
-    } else if (b >= '0' && b <= '9') {
-      if (!c->dot) {
-        if (++c->digits > 3u) c->bad = 1;
-        else c->whole = (uint16_t)(c->whole * 10u + (uint16_t)(b - '0'));
-      } else {
-        static const uint8_t scale[3] = {100, 10, 1};
-        if (c->frac >= 3u) c->bad = 1;
-        else c->thou = (uint16_t)(c->thou + (uint16_t)(b - '0') * scale[c->frac++]);
-      }
+    } else if (d <= 9u) {
+      heading_digit(c, d);
     } else {
       c->bad = 1;
     }
@@ -54,62 +61,53 @@ static void body_byte(fw_compass_t *c, uint8_t b) {
 }
 
 static uint8_t finish(fw_compass_t *c) {
-  uint16_t dd;
-  if (c->bad || c->pos < 7u || c->digits == 0u || c->whole >= 360u ||
-      c->hex != c->sum) {
+  uint16_t dd, h = c->hundredths;
+  if (c->bad || c->pos < 7u || c->digits == 0u || c->whole >= 360u || c->hex != c->sum) {
     ++c->errors;
     return 0;
   }
-  dd = (uint16_t)(c->whole * 10u + (c->thou + 50u) / 100u);
+  if (c->frac == 1u) h = (uint16_t)(h * 10u);
+  dd = (uint16_t)(c->whole * 10u + (h + 5u) / 10u);
   if (dd >= 3600u) dd = (uint16_t)(dd - 3600u); /* 359.96 rounds to 0 */
   c->azimuth_ddeg = dd;
   ++c->good;
   return 1;
 }
 
+/* '$': a new sentence, whatever came before. */
+static void restart(fw_compass_t *c) {
+  uint8_t *p = (uint8_t *)c + offsetof(fw_compass_t, pos);
+  uint8_t i;
+  if (c->state != ST_IDLE) ++c->errors;
+  for (i = 0; i < offsetof(fw_compass_t, azimuth_ddeg) - offsetof(fw_compass_t, pos); ++i) p[i] = 0;
+  c->state = ST_BODY;
+}
+
 uint8_t fw_compass_feed(fw_compass_t *c, uint8_t b) {
-  if (b == '$') { /* always (re)start a sentence */
-    if (c->state != ST_IDLE) ++c->errors;
-    c->state = ST_BODY;
-    c->pos = 0;
-    c->sum = 0;
-    c->bad = 0;
-    c->field = 0;
-    c->digits = 0;
-    c->frac = 0;
-    c->dot = 0;
-    c->whole = 0;
-    c->thou = 0;
-    return 0;
-  }
-  switch (c->state) {
-    case ST_BODY:
-      if (b == '*') {
-        c->state = ST_SUM;
-        c->hex = 0;
-        c->hex_n = 0;
-      } else if (b < 0x20 || b > 0x7E || c->pos >= FW_COMPASS_LINE_MAX) {
-        ++c->errors;
-        c->state = ST_IDLE;
-      } else {
-        body_byte(c, b);
-        c->sum ^= b;
-        ++c->pos;
-      }
-      return 0;
-    case ST_SUM: {
-      int v = hexval(b);
-      if (v < 0) {
-        ++c->errors;
-        c->state = ST_IDLE;
-        return 0;
-      }
-      c->hex = (uint8_t)((c->hex << 4) | (uint8_t)v);
-      if (++c->hex_n < 2u) return 0;
+  if (b == '$') {
+    restart(c);
+  } else if (c->state == ST_BODY) {
+    if (b == '*') {
+      c->state = ST_SUM;
+    } else if (b < 0x20 || b > 0x7E || c->pos >= FW_COMPASS_LINE_MAX) {
+      ++c->errors;
       c->state = ST_IDLE;
-      return finish(c);
+    } else {
+      body_byte(c, b);
+      c->sum ^= b;
+      ++c->pos;
     }
-    default:
-      return 0; /* noise between sentences (CR, LF, ...) */
+  } else if (c->state == ST_SUM) {
+    uint8_t v = hexval(b);
+    if (v == 0xFFu) {
+      ++c->errors;
+      c->state = ST_IDLE;
+      return 0;
+    }
+    c->hex = (uint8_t)((c->hex << 4) | v);
+    if (++c->hex_n < 2u) return 0;
+    c->state = ST_IDLE;
+    return finish(c);
   }
+  return 0; /* else noise between sentences (CR, LF, ...) */
 }

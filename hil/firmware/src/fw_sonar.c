@@ -24,28 +24,19 @@ static int valid(const uint8_t *groups, uint8_t n_groups, uint32_t interval_us) 
 
 int fw_sonar_init(fw_sonar_t *s, const uint8_t *groups, uint8_t n_groups,
                   uint32_t interval_us) {
-  uint8_t i;
+  uint8_t i, *p = (uint8_t *)s;
   int ok = valid(groups, n_groups, interval_us);
   if (!ok) {
     groups = default_groups;
     n_groups = (uint8_t)sizeof default_groups;
     interval_us = FW_SONAR_DEFAULT_INTERVAL_US;
   }
-  for (i = 0; i < FW_SONAR_MAX_GROUPS; ++i) s->groups[i] = i < n_groups ? groups[i] : 0u;
+  for (i = 0; i < sizeof *s; ++i) p[i] = 0;
+  for (i = 0; i < n_groups; ++i) s->groups[i] = groups[i];
   s->n_groups = n_groups;
   s->interval_us = interval_us;
   s->gap_us = min_gap(n_groups);
-  s->slot = 0;
-  s->started = 0;
-  s->active = 0;
-  s->risen = 0;
-  s->fresh = 0;
-  s->next_slot_us = 0;
-  s->trigger_us = 0;
-  for (i = 0; i < FW_SONAR_N; ++i) {
-    s->rise_us[i] = 0;
-    s->echo_us[i] = FW_SONAR_NO_ECHO;
-  }
+  for (i = 0; i < FW_SONAR_N; ++i) s->echo_us[i] = FW_SONAR_NO_ECHO;
   return ok ? 0 : -1;
 }
 
@@ -68,36 +59,37 @@ void fw_sonar_fired(fw_sonar_t *s, uint8_t mask, uint32_t t_us) {
   s->slot = (uint8_t)((s->slot + 1u) % s->n_groups);
 }
 
-static void finish(fw_sonar_t *s, uint8_t i, uint16_t value) {
-  uint8_t bit = (uint8_t)(1u << i);
-  s->echo_us[i] = value;
-  s->active = (uint8_t)(s->active & ~bit);
-  s->risen = (uint8_t)(s->risen & ~bit);
-  s->fresh |= bit;
+/* The measurements of the sonars in mask end with value. */
+static void finish(fw_sonar_t *s, uint8_t mask, uint16_t value) {
+  uint8_t i;
+  for (i = 0; i < FW_SONAR_N; ++i)
+    if (mask & (1u << i)) s->echo_us[i] = value;
+  s->active = (uint8_t)(s->active & ~mask);
+  s->risen = (uint8_t)(s->risen & ~mask);
+  s->fresh |= mask;
 }
 
-void fw_sonar_edge(fw_sonar_t *s, uint8_t levels, uint32_t t_us) {
+void fw_sonar_edge(fw_sonar_t *s, uint8_t levels, uint32_t t_e8) {
   uint8_t i;
+  if (t_e8 - FW_SONAR_E8(s->trigger_us) > FW_SONAR_E8(FW_SONAR_TIMEOUT_US)) {
+    finish(s, s->active, FW_SONAR_NO_ECHO); /* edges came too late */
+    return;
+  }
   for (i = 0; i < FW_SONAR_N; ++i) {
     uint8_t bit = (uint8_t)(1u << i);
     if (!(s->active & bit)) continue;
-    if (t_us - s->trigger_us > FW_SONAR_TIMEOUT_US) {
-      finish(s, i, FW_SONAR_NO_ECHO); /* edge came too late */
-    } else if ((levels & bit) && !(s->risen & bit)) {
-      s->rise_us[i] = t_us;
+    if ((levels & bit) && !(s->risen & bit)) {
+      s->rise_e8[i] = t_e8;
       s->risen |= bit;
     } else if (!(levels & bit) && (s->risen & bit)) {
-      uint32_t w = t_us - s->rise_us[i];
-      finish(s, i, w < FW_SONAR_NO_ECHO ? (uint16_t)w : FW_SONAR_NO_ECHO);
+      uint32_t w = (t_e8 - s->rise_e8[i] + 4u) >> 3; /* nearest us */
+      finish(s, bit, w < FW_SONAR_NO_ECHO ? (uint16_t)w : FW_SONAR_NO_ECHO);
     }
   }
 }
 
 void fw_sonar_tick(fw_sonar_t *s, uint32_t now_us) {
-  uint8_t i;
-  if (s->active == 0u || now_us - s->trigger_us <= FW_SONAR_TIMEOUT_US) return;
-  for (i = 0; i < FW_SONAR_N; ++i)
-    if (s->active & (1u << i)) finish(s, i, FW_SONAR_NO_ECHO);
+  if (now_us - s->trigger_us > FW_SONAR_TIMEOUT_US) finish(s, s->active, FW_SONAR_NO_ECHO);
 }
 
 uint8_t fw_sonar_take(fw_sonar_t *s, uint16_t *out) {

@@ -153,13 +153,13 @@ void check_echo_pins(const CoSim& c, double us_per_cm) {
 }
 
 // What the firmware measured (its fw_sonar echo_us): the World's width to
-// within the echo pin-change interrupt's latency. An edge that comes while
-// another handler runs (the pin-change one itself, about 5 us; USART0/1,
-// the 5 ms time base, INT0) or a short interrupts-off section is
-// timestamped when the handler gets to it: a few us late, more when
-// handlers queue up; the pins themselves are exact (check_echo_pins).
+// within 1 us, every echo. The pin-change handler reads the timer first;
+// every other handler lets it in at once and the main loop never holds
+// interrupts off for more than a 16-bit timer read, so an edge's timestamp
+// is late by a constant (which cancels) plus at most a few cycles; the
+// timer's 0.54 us tick and one rounding make the rest.
 void check_firmware_echoes(const Observed& o) {
-  int echo = 0, off_by_more = 0, worst = 0;
+  int echo = 0, off_by_more = 0, exact = 0, worst = 0;
   for (const auto& e : o.echoes) {
     if (!e.echo) {
       EXPECT_EQ(e.fw_us, 0xFFFFu) << "U" << e.sensor + 1;
@@ -169,14 +169,15 @@ void check_firmware_echoes(const Observed& o) {
     const int d = std::abs(static_cast<int>(e.fw_us) - e.world_us);
     worst = std::max(worst, d);
     if (d > 1) ++off_by_more;
+    if (d == 0) ++exact;
     if (d > 1 && std::getenv("COSIM_DEBUG"))
       std::printf("U%d world %d fw %u\n", e.sensor + 1, e.world_us, e.fw_us);
   }
-  std::printf("firmware echo widths: %d echoes, %d off by more than 1 us, worst %d us\n", echo,
-              off_by_more, worst);
+  std::printf("firmware echo widths: %d echoes, %d exact, %d off by more than 1 us, worst %d us\n",
+              echo, exact, off_by_more, worst);
   EXPECT_GT(echo, 1000);
-  EXPECT_LE(worst, 15) << "the interrupt latency bound (the handlers back to back)";
-  EXPECT_LE(off_by_more * 10, echo) << "more than 10 % off by more than 1 us";
+  EXPECT_EQ(off_by_more, 0);
+  EXPECT_LE(worst, 1);
 }
 
 void check_compass(const CoSim& c, const Observed& o) {

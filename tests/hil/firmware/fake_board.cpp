@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "echorig/fw/fw_sonar.h"
+
 namespace fake {
 static Board g_board;
 Board& board() { return g_board; }
@@ -64,7 +66,7 @@ uint32_t board_sonar_trigger(uint8_t mask) {
   return t;
 }
 
-uint8_t board_sonar_poll_edge(uint8_t* levels, uint32_t* t_us) {
+uint8_t board_sonar_poll_edge(uint8_t* levels, uint32_t* t_e8) {
   if (g_board.edges.empty() || g_board.edges.front().t_us > g_board.now_us) return 0;
   fake::Edge e = g_board.edges.front();
   g_board.edges.erase(g_board.edges.begin());
@@ -74,7 +76,7 @@ uint8_t board_sonar_poll_edge(uint8_t* levels, uint32_t* t_us) {
   else
     g_board.echo_levels = static_cast<uint8_t>(g_board.echo_levels | bit);
   *levels = g_board.echo_levels;
-  *t_us = e.t_us;
+  *t_e8 = FW_SONAR_E8(e.t_us);
   return 1;
 }
 

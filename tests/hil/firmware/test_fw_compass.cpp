@@ -44,6 +44,32 @@ TEST(FwCompass, ParsesHeadingSentences) {
   EXPECT_EQ(c.azimuth_ddeg, 100);
 }
 
+// Every heading with 0 to 3 decimals rounds half up to the nearest 0.1
+// degree (integer arithmetic on the digits as written; 359.95 and up wrap
+// to 0).
+TEST(FwCompass, EveryHeadingRoundsToTheNearestTenth) {
+  fw_compass_t c;
+  fw_compass_init(&c);
+  int n = 0;
+  for (int decimals = 0; decimals <= 3; ++decimals) {
+    const int unit = decimals == 0 ? 1 : decimals == 1 ? 10 : decimals == 2 ? 100 : 1000;
+    for (int v = 0; v < 360 * unit; ++v) {
+      char body[32];
+      if (decimals == 0)
+        std::snprintf(body, sizeof body, "HCHDT,%d,T", v);
+      else
+        std::snprintf(body, sizeof body, "HCHDT,%d.%0*d,T", v / unit, decimals, v % unit);
+      // tenths, rounded half up: (v * 10 + unit / 2) / unit
+      const int want = ((v * 10 + unit / 2) / unit) % 3600;
+      ASSERT_EQ(feed(c, nmea(body)), 1) << body;
+      ASSERT_EQ(c.azimuth_ddeg, want) << body;
+      ++n;
+    }
+  }
+  EXPECT_EQ(c.good, static_cast<uint16_t>(n));
+  EXPECT_EQ(c.errors, 0);
+}
+
 TEST(FwCompass, RejectsBadSentencesAndKeepsTheLastHeading) {
   fw_compass_t c;
   fw_compass_init(&c);

@@ -40,7 +40,7 @@ struct Sim {
         pending.erase(pending.begin() + static_cast<long>(best));
         levels = e.rise ? static_cast<uint8_t>(levels | e.bit)
                         : static_cast<uint8_t>(levels & ~e.bit);
-        fw_sonar_edge(&s, levels, e.t);
+        fw_sonar_edge(&s, levels, FW_SONAR_E8(e.t));
       }
       fw_sonar_tick(&s, now);
       uint8_t m = fw_sonar_due(&s, now);
@@ -161,6 +161,29 @@ TEST(FwSonar, EchoWidthsAreTimedToTheMicrosecond) {
   EXPECT_EQ(fw_sonar_take(&sim.s, out), 0);  // nothing new since
 }
 
+// A width is rounded once from the edges' eighths of a us: edges on the
+// board's 0.54 us timer ticks give the nearest us, where flooring each
+// edge to the us first could be off by one more.
+TEST(FwSonar, WidthsFromSubMicrosecondEdgesAreRoundedOnce) {
+  fw_sonar_t s{};
+  init_all_six(&s);
+  const uint32_t t0 = 1000;
+  ASSERT_EQ(fw_sonar_due(&s, t0), 0x3F);
+  fw_sonar_fired(&s, 0x3F, t0);
+  // U1: 1799.875 us -> 1800; U2: 1800.5 -> 1801 (half up); U3: 1800.375 -> 1800
+  const uint32_t rise = FW_SONAR_E8(t0 + 700u) + 7u;
+  fw_sonar_edge(&s, 0x07, rise);
+  fw_sonar_edge(&s, 0x06, rise + 8u * 1800u - 1u);
+  fw_sonar_edge(&s, 0x04, rise + 8u * 1800u + 4u);
+  fw_sonar_edge(&s, 0x00, rise + 8u * 1800u + 3u);
+  fw_sonar_tick(&s, t0 + 31000u);
+  uint16_t out[6];
+  fw_sonar_take(&s, out);
+  EXPECT_EQ(out[0], 1800);
+  EXPECT_EQ(out[1], 1801);
+  EXPECT_EQ(out[2], 1800);
+}
+
 TEST(FwSonar, NoEchoWithin30msIsNoEcho) {
   Sim sim;
   init_all_six(&sim.s);
@@ -194,9 +217,9 @@ TEST(FwSonar, EchoAcrossTimerWrapIsTimedRight) {
   const uint32_t t0 = 0xFFFFFFFFu - 5000u;  // board_micros() wraps mid-echo
   ASSERT_EQ(fw_sonar_due(&s, t0), 0x3F);
   fw_sonar_fired(&s, 0x3F, t0);
-  fw_sonar_edge(&s, 0x10, t0 + 700u);
+  fw_sonar_edge(&s, 0x10, FW_SONAR_E8(t0 + 700u));
   fw_sonar_tick(&s, t0 + 3000u);
-  fw_sonar_edge(&s, 0x00, t0 + 700u + 15000u);  // wrapped: small number
+  fw_sonar_edge(&s, 0x00, FW_SONAR_E8(t0 + 700u + 15000u));  // wrapped: small number
   fw_sonar_tick(&s, t0 + 31000u);
   uint16_t out[6];
   EXPECT_EQ(fw_sonar_take(&s, out), 0x3F);
@@ -226,6 +249,9 @@ TEST(FwClock, ServoTicksAndTimeBaseAreExact) {
   for (uint16_t t = 0; t < FW_TB_PERIOD_TICKS; ++t)
     ASSERT_EQ(fw_tb_ticks_to_us(t), static_cast<uint16_t>(t * 625u / 1152u)) << t;
   EXPECT_EQ(fw_tb_ticks_to_us(1151), 624);
+  // eighths of a us, the echo edges' unit: whole us x 8 plus the fraction
+  for (uint16_t t = 0; t < FW_TB_PERIOD_TICKS; ++t)
+    ASSERT_EQ(fw_tb_ticks_to_e8(t) >> 3, fw_tb_ticks_to_us(t)) << t;
   EXPECT_EQ(fw_ticks_to_us(1843200UL), 1000000UL);
   EXPECT_EQ(fw_ticks_to_us(65535UL), 35555UL);
 }

@@ -77,9 +77,11 @@ void board_encoders_read(int32_t *left, int32_t *right);
  * board_micros() time of the trigger's falling edge.
  * poll_edge: the next captured change of the echo pins, oldest first:
  * returns 1 and fills levels (bit i = echo pin of U(i+1) after the change)
- * and t_us (board_micros() of the change), or 0 when none is pending. */
+ * and t_e8 (the time of the change in eighths of a us on board_micros()'s
+ * scale: board_micros() x 8 + fraction, wrapping with it), or 0 when none
+ * is pending. */
 uint32_t board_sonar_trigger(uint8_t mask);
-uint8_t board_sonar_poll_edge(uint8_t *levels, uint32_t *t_us);
+uint8_t board_sonar_poll_edge(uint8_t *levels, uint32_t *t_e8);
 
 /* Robot mode, compass link (USART1): received bytes, like serial_read. */
 uint16_t board_compass_read(uint8_t *buf, uint16_t max);

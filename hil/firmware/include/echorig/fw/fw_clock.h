@@ -44,6 +44,11 @@ static inline uint16_t fw_tb_ticks_to_us(uint16_t t) {
   return (uint16_t)(((uint32_t)y * 58255UL) >> 19);
 }
 
+/* The same in eighths of a us, floor(t * 625 / 144), for the echo edges:
+ * timed in these units, a width is rounded once instead of floored twice.
+ * A 32-bit division (main loop only, once per edge). */
+static inline uint32_t fw_tb_ticks_to_e8(uint16_t t) { return (uint32_t)t * 625u / 144u; }
+
 /* UBRR for a baud rate, normal speed (U2X = 0), rounded. */
 #define FW_UBRR(baud) ((FW_F_CPU_HZ + 8UL * (baud)) / (16UL * (baud)) - 1UL)
 

@@ -33,7 +33,7 @@ typedef struct {
   uint8_t field;    /* 0: in the heading field, 1: after it */
   uint8_t digits, frac, dot;
   uint16_t whole;   /* integer degrees */
-  uint16_t thou;    /* thousandths of a degree */
+  uint8_t hundredths; /* the heading's first two decimals */
   /* results */
   uint16_t azimuth_ddeg; /* last good heading, 0..3599 */
   uint16_t good;    /* sentences accepted (wraps) */

@@ -13,7 +13,9 @@
  * another's ping. n_groups x FW_SONAR_MIN_GAP_US >= 50 ms keeps the SRF05
  * limit of one ping per 50 ms per sonar. A sonar's echo pulse width in us
  * is its reading; no rising+falling edge within timeout_us (30 ms) of the
- * trigger gives WF_NO_ECHO.
+ * trigger gives WF_NO_ECHO. Edges are timed in eighths of a us (the
+ * board's timer is finer than 1 us); the width is rounded to the nearest
+ * us once.
  *
  * Usage per main-loop pass: drain board edges into fw_sonar_edge(), then
  * fw_sonar_tick(now); if (m = fw_sonar_due(now)) fw_sonar_fired(m,
@@ -35,6 +37,7 @@ extern "C" {
 #define FW_SONAR_DEFAULT_INTERVAL_US 33333UL /* 3 groups per 100 ms */
 #define FW_SONAR_TIMEOUT_US 30000UL      /* paper: > 30 ms = no echo */
 #define FW_SONAR_NO_ECHO 0xFFFFu         /* == WF_NO_ECHO */
+#define FW_SONAR_E8(us) ((uint32_t)(us) << 3) /* us -> edge time units */
 
 typedef struct {
   /* configuration */
@@ -50,7 +53,7 @@ typedef struct {
   uint8_t fresh;           /* readings completed since fw_sonar_take */
   uint32_t next_slot_us;   /* time the next slot may fire (the grid) */
   uint32_t trigger_us;     /* trigger time of the running ping */
-  uint32_t rise_us[FW_SONAR_N];
+  uint32_t rise_e8[FW_SONAR_N]; /* eighths of a us */
   uint16_t echo_us[FW_SONAR_N]; /* latest reading, or FW_SONAR_NO_ECHO */
 } fw_sonar_t;
 
@@ -72,8 +75,9 @@ uint8_t fw_sonar_due(const fw_sonar_t *s, uint32_t now_us);
 /* Record that mask was triggered at t_us (the trigger's falling edge). */
 void fw_sonar_fired(fw_sonar_t *s, uint8_t mask, uint32_t t_us);
 
-/* One change of the echo pins (levels after the change, at t_us). */
-void fw_sonar_edge(fw_sonar_t *s, uint8_t levels, uint32_t t_us);
+/* One change of the echo pins (levels after the change, at t_e8 =
+ * FW_SONAR_E8(board_micros()) + fraction, see board_sonar_poll_edge). */
+void fw_sonar_edge(fw_sonar_t *s, uint8_t levels, uint32_t t_e8);
 
 /* Time out measurements older than timeout_us at now_us. */
 void fw_sonar_tick(fw_sonar_t *s, uint32_t now_us);
