@@ -79,6 +79,12 @@ fw_variant(echorig-fw-test-hang DEFS ECHORIG_FW_TEST_HANG=${ECHORIG_FW_TEST_HANG
 
 # Robot mode's RAM layout for the emulator's pin tests (robot_offsets.c).
 set(_off_s ${CMAKE_CURRENT_BINARY_DIR}/robot_offsets.s)
+# fw_app_t's layout follows every header fw_app.h pulls in (the sonar and
+# compass structs, the control core's, the protocol's).
+file(GLOB _off_headers CONFIGURE_DEPENDS
+  ${FW_DIR}/include/echorig/fw/*.h
+  ${ECHORIG_SOURCE_DIR}/include/echorig/control/*.h
+  ${ECHORIG_SOURCE_DIR}/hil/protocol/include/echorig/hil/*.h)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/echorig-fw-robot.offsets.txt
   COMMAND ${CMAKE_C_COMPILER} -mmcu=atmega162 -std=c99 -Os -S -DF_CPU=14745600UL
@@ -90,7 +96,7 @@ add_custom_command(
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/echorig-fw-robot.offsets.txt
           -P ${FW_DIR}/cmake/fw_offsets.cmake
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/robot_offsets.c ${FW_DIR}/cmake/fw_offsets.cmake
-          ${FW_DIR}/include/echorig/fw/fw_app.h
+          ${_off_headers}
   COMMENT "robot-mode RAM offsets for the pin tests"
   VERBATIM)
 add_custom_target(echorig-fw-robot-offsets ALL

@@ -111,11 +111,20 @@ typedef struct {
 
 static void tb_read(tb_raw_t *r) {
   uint8_t pending;
+#if ECHORIG_FW_ROBOT
   do {
     r->base = t3_base_us;
     r->t = tcnt3();
     pending = (uint8_t)(ETIFR & (1 << OCF3A));
   } while ((uint8_t)r->base != *(volatile uint8_t *)&t3_base_us);
+#else /* no echoes to keep waiting: a few cycles with interrupts off */
+  uint8_t sreg = SREG;
+  cli();
+  r->t = TCNT3;
+  r->base = t3_base_us;
+  pending = (uint8_t)(ETIFR & (1 << OCF3A));
+  SREG = sreg;
+#endif
   if (pending && r->t < (FW_TB_PERIOD_TICKS / 2u)) r->base += FW_TB_PERIOD_US;
 }
 
@@ -197,9 +206,15 @@ uint16_t board_serial_write(const uint8_t *buf, uint16_t n) {
 
 uint16_t board_serial_overruns(void) {
   uint16_t v;
+#if ECHORIG_FW_ROBOT
   do {
     v = rx_lost;
   } while (v != rx_lost); /* changed by the RX handler meanwhile */
+#else
+  cli();
+  v = rx_lost;
+  sei();
+#endif
   return v;
 }
 
