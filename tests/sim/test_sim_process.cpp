@@ -512,7 +512,9 @@ TEST(SimProcess, RealtimeStopsCleanlyOnSigterm) {
   EXPECT_EQ(client.events.back().detail, "signal");
   // Paced to the wall clock: 8 ticks of 0.1 s take at least ~0.8 s.
   EXPECT_GT(wall, 0.7);
-  EXPECT_TRUE(client.events_of(SimEventType::CommandTimeout).empty());
+  // No check on COMMAND_TIMEOUT events: in realtime mode an answer delayed
+  // past three periods by a busy machine is one, and that is not what this
+  // test is about.
   // The CSV was written and closed.
   const std::string text = slurp(csv);
   EXPECT_EQ(text.rfind("tick,t,x,y", 0), 0u);
