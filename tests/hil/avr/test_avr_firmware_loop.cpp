@@ -398,13 +398,15 @@ struct LockstepAvr {
     }
     if (out >= 0) close(out);
   }
-  // Every BOOT frame that arrives within `wall_ms` of wall time.
-  std::vector<hil_boot_t> boots_within(int wall_ms) {
+  // Every BOOT frame that arrives within `wall_ms` of wall time; with
+  // `first`, returns at the first one (the wall time is then only a bound
+  // for a loaded host, never what the result depends on).
+  std::vector<hil_boot_t> boots_within(int wall_ms, bool first = false) {
     std::vector<hil_boot_t> v;
     hil_decoder_t dec;
     hil_decoder_init(&dec);
     auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(wall_ms);
-    while (std::chrono::steady_clock::now() < end) {
+    while (std::chrono::steady_clock::now() < end && !(first && !v.empty())) {
       pollfd p{fd, POLLIN, 0};
       if (poll(&p, 1, 20) <= 0) continue;
       uint8_t buf[256];
@@ -436,7 +438,7 @@ TEST(AvrFirmwareLoop, LockstepEmulatedTimeStandsStillWhileTheHostIsSilent) {
   uint8_t hello[16];
   const size_t n = hil_encode_hello(hello, sizeof hello);
   ASSERT_EQ(write(avr.fd, hello, n), static_cast<ssize_t>(n));
-  std::vector<hil_boot_t> b = avr.boots_within(1000);
+  std::vector<hil_boot_t> b = avr.boots_within(30000, true);
   ASSERT_FALSE(b.empty()) << "no BOOT answer to HELLO";
   EXPECT_GE(b[0].uptime_ms, 50u);
   EXPECT_LT(b[0].uptime_ms, 100u) << "emulated time ran while the host was silent";
@@ -445,7 +447,7 @@ TEST(AvrFirmwareLoop, LockstepEmulatedTimeStandsStillWhileTheHostIsSilent) {
   // period (the one it is granted at its boundary) later
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   ASSERT_EQ(write(avr.fd, hello, n), static_cast<ssize_t>(n));
-  std::vector<hil_boot_t> c = avr.boots_within(1000);
+  std::vector<hil_boot_t> c = avr.boots_within(30000, true);
   ASSERT_FALSE(c.empty());
   EXPECT_NEAR(static_cast<double>(c.back().uptime_ms - b.back().uptime_ms), 50.0, 1.0);
 }
