@@ -90,7 +90,7 @@ TEST(SonarEchoWorld, AllSixAtOnceHearEachOtherNextToAWallGroupsDoNot) {
   wall.points = {p0 - 3.0 * d, p0 + 3.0 * d};
   s.obstacles.push_back(wall);
 
-  s.sonar.groups = {{0, 1, 2, 3, 4, 5}};  // what the firmware does
+  s.sonar.groups = {{0, 1, 2, 3, 4, 5}};  // all six at once
   const SensorFrame all = World(s).sense();
   s.sonar.groups = sonar_crosstalk_free_groups();
   const SensorFrame grouped = World(s).sense();  // ping 0 fires U1 and U5
