@@ -1025,7 +1025,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
    * at a steep angle comes and goes; Eq. 8 between two echoes would turn
    * back into it). rise_count (Step 2's) counts the hold down. */
   if (p->front_guard_mm && wf_front_close(s, in)) s->rise_count = WF_GUARD_HOLD_TICKS + 1u;
-  if (s->rise_count) {
+  if (p->front_guard_mm && s->rise_count) {
     --s->rise_count;
     wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
              (uint8_t)(WF_STEP_FOLLOW | WF_CENTRE), out);

@@ -215,3 +215,47 @@ TEST_F(Beyond, ChecksTheNewParameters) {
 }
 
 }  // namespace
+
+namespace {
+
+// Step 1: an edge only U1 hears (met off the axis) is a hit within the front
+// guard; the paper (front_guard 0) waits for both beams.
+TEST_F(Beyond, OneForwardSonarWithinTheFrontGuardIsAHit) {
+  init();
+  EXPECT_EQ(step(input(0, cm(20), kNo)).step, WF_STEP_TO_TARGET);  // beyond the guard
+  const wf_output_t o = step(input(0, cm(10), kNo));
+  EXPECT_EQ(o.step, WF_STEP_ALIGN);
+  EXPECT_TRUE(o.events & WF_EVENT_HIT);
+  p.front_guard_mm = 0;
+  init();
+  EXPECT_EQ(step(input(0, cm(10), kNo)).step, WF_STEP_TO_TARGET);
+  EXPECT_EQ(step(input(0, cm(10), cm(10))).step, WF_STEP_ALIGN);
+}
+
+// Step 3: the front guard's turn on the spot goes on for WF_GUARD_HOLD_TICKS
+// after U1/U2 fall silent (a steep face's echo comes and goes), then Eq. 8.
+TEST_F(Beyond, FrontGuardTurnHoldsPastTheLastEcho) {
+  init();
+  s.step = WF_STEP_FOLLOW;
+  EXPECT_EQ(step(input(1800, cm(10), kNo)).v1_mrad_s, 0);
+  for (unsigned k = 0; k < WF_GUARD_HOLD_TICKS; ++k) {
+    const wf_output_t o = step(input(1800));
+    EXPECT_EQ(o.v1_mrad_s, 0) << k;
+    EXPECT_EQ(o.v2_mrad_s, p.turn_v2_mrad_s) << k;
+  }
+  EXPECT_EQ(step(input(1800)).v1_mrad_s, p.step3_v1_mrad_s);
+}
+
+// Area goal, Step 4's turn toward the target: the obstacle just left, still
+// ahead of both beams, is a new hit (paper: the turn goes on blind).
+TEST_F(Beyond, AreaStep4TurnHearsEq6) {
+  for (uint16_t guard : {uint16_t{WF_DEFAULT_FRONT_GUARD_MM}, uint16_t{0}}) {
+    p.front_guard_mm = guard;
+    init();
+    s.step = WF_STEP_LEAVE;
+    const wf_output_t o = step(input(900, cm(20), cm(20)));
+    EXPECT_EQ(o.step, guard ? WF_STEP_ALIGN : WF_STEP_LEAVE) << guard;
+  }
+}
+
+}  // namespace

@@ -897,7 +897,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
     s->flags = (uint8_t)(s->flags & ~WF_F_E_PREV);
   /* (later behaviour, as in the core: the front guard's turn holds) */
   if (p->front_guard_mm && wf_front_close(s, in)) s->rise_count = WF_GUARD_HOLD_TICKS + 1u;
-  if (s->rise_count) {
+  if (p->front_guard_mm && s->rise_count) {
     --s->rise_count;
     wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
              (uint8_t)(WF_STEP_FOLLOW | WF_CENTRE), out);
