@@ -29,7 +29,9 @@ class FwApp : public ::testing::Test {
   static wf_input_t input(uint32_t tick, std::mt19937& rng) {
     wf_input_t in{};
     in.tick = tick;
-    std::uniform_int_distribution<int> echo(100, 25000), coin(0, 4), az(0, 3599);
+    // echoes beyond the default front guard (0.12 m = 720 us), which would
+    // make a hit of nearly every tick and soon the hit bound's safe stop
+    std::uniform_int_distribution<int> echo(800, 25000), coin(0, 4), az(0, 3599);
     for (auto& e : in.echo_us) e = coin(rng) == 0 ? WF_NO_ECHO : static_cast<uint16_t>(echo(rng));
     in.azimuth_ddeg = static_cast<uint16_t>(az(rng));
     in.left_ticks = static_cast<int32_t>(tick * 3);
