@@ -125,7 +125,7 @@ controller:                      # the paper's wall-following algorithm (section
   gate_margin: 0.20              # m, Steps 2-3 ignore side echoes beyond safe_D + this (< 0: off)
   align_fallback_deg: 150.0      # deg, Step 2 turned this far: Step 3 anyway (0: off)
   blind_v2: 0.0                  # rad/s, |v2| with both side sonars blind (0: v2_limit)
-  front_guard: 0.12              # m, U1/U2 closer: turn on the spot away (0: off)
+  front_guard: 0.12              # m, U1/U2 closer: turn away / a hit (0: off)
   max_hits: 8                    # obstacle encounters before a safe stop (0: no bound)
   goal: area                     # area (the paper) | point (reach target.x/y, dead reckoning)
   goal_tolerance: 0.05           # m, point goal: stop this close (default 0.05)

@@ -186,7 +186,8 @@ struct ControllerConfig {
   double blind_v2 = 0.0;            // rad/s, |v2| at a corner with no side echo;
                                     // 0: v2_limit (paper)
   double front_guard = 0.12;        // m: in Steps 2-4, U1 or U2 closer than this
-                                    // turns on the spot away first; 0: off (paper)
+                                    // turns on the spot away first; in Steps 1/4
+                                    // it is a hit; 0: off (paper)
   int max_hits = 8;                 // obstacle encounters before a safe stop; 0: no bound
   Goal goal = Goal::Area;           // area: the paper; point: reach target.center
   double goal_tolerance = 0.05;     // m, point goal: stop this close (estimate)

@@ -455,8 +455,9 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "|v2| of Eq. 8 when neither side sonar echoes (a convex corner); 0: v2_limit (the "
         "paper)");
   t.add("front_guard", &C::front_guard, number("m", closed(0.0, 4.0)),
-        "Steps 2-4: U1 or U2 closer than this turns on the spot away from the obstacle; 0: off "
-        "(the paper)");
+        "Steps 2-4: U1 or U2 closer than this turns on the spot away from the obstacle; "
+        "Steps 1 and 4: one of them closer than this is a hit too, and the area goal's Step 4 "
+        "turn hears Eq. 6; 0: off (the paper)");
   t.add("max_hits", &C::max_hits, integer(0, 255),
         "obstacle encounters (Eq. 6) before a safe stop; 0: no bound (the paper)");
   t.add("goal", &C::goal,

@@ -95,6 +95,9 @@ typedef struct {
   uint16_t front_guard_mm;    /* Steps 2-3: U1 or U2 closer than this ->
                                  turn on the spot away from the obstacle
                                  (an edge the side sonars cannot see);
+                                 Steps 1 and 4: one of them closer than
+                                 this is a hit (Eq. 6 with one sonar), and
+                                 the area goal's Step 4 turn hears Eq. 6;
                                  0 = off (paper) */
   uint8_t max_hits;           /* obstacle encounters (HIT) before a safe
                                  stop; 0 = no bound (paper) */
@@ -192,6 +195,8 @@ typedef struct {
 #define WF_BLIND_TURN_DIV 2
 #define WF_LOST_TURN_DDEG 3600
 #define WF_LOST_MAX_TICKS 300u
+#define WF_GUARD_HOLD_TICKS 8u /* Step 3: the front guard's turn goes on this
+                                  long after U1/U2 last heard the edge */
 
 /* Point goal (goal = WF_GOAL_POINT), beyond the paper: see the comment of
  * wf_approach() in wallfollow.c and docs/paper-reproduction.md. */
@@ -217,7 +222,8 @@ typedef struct {
   uint8_t flags;             /* internal WF_F_* bits (wallfollow.c) */
   uint16_t prev_side_mm;     /* Step 2: previous raw U5/U6, 0xFFFF = no echo */
   uint16_t side_min_mm;      /* Step 2: filtered running minimum, 0xFFFF none */
-  uint8_t rise_count;        /* Step 2: consecutive rises seen */
+  uint8_t rise_count;        /* Step 2: consecutive rises seen; Step 3:
+                                 ticks the front guard's turn still holds */
   int8_t last_angle_mm;      /* Step 3: last rear - front (mm, +-127; log) */
   int16_t e_prev_mm;         /* Step 3: e_{k-1} */
   uint16_t prev_az_ddeg;     /* azimuth of the previous tick */

@@ -510,15 +510,18 @@ static int wf_input_valid(const wf_input_t *in) {
 
 /* Eq. 6: U1 and U2 both closer than safe_D: range < safe_D <=>
  * 10 echo + c/2 < safe_D c <=> echo < echo_safe_us (wf_init). */
-static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
-  uint16_t a = in->echo_us[WF_U1], b = in->echo_us[WF_U2];
-  return a != WF_NO_ECHO && b != WF_NO_ECHO && a < s->echo_safe_us && b < s->echo_safe_us;
-}
-
 /* Front guard: U1 or U2 closer than front_guard_mm (echo < echo_guard_us). */
 static int wf_front_close(const wf_state_t *s, const wf_input_t *in) {
   uint16_t a = in->echo_us[WF_U1], b = in->echo_us[WF_U2];
   return (a != WF_NO_ECHO && a < s->echo_guard_us) || (b != WF_NO_ECHO && b < s->echo_guard_us);
+}
+
+/* (Later behaviour, kept in step with the core: one of U1/U2 within the
+ * front guard is a hit too.) */
+static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
+  uint16_t a = in->echo_us[WF_U1], b = in->echo_us[WF_U2];
+  return (a != WF_NO_ECHO && b != WF_NO_ECHO && a < s->echo_safe_us && b < s->echo_safe_us) ||
+         wf_front_close(s, in);
 }
 
 /* ------------------------------------------------------------ steps */
@@ -892,10 +895,15 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
     s->flags |= WF_F_E_PREV;
   else
     s->flags = (uint8_t)(s->flags & ~WF_F_E_PREV);
-  if (p->front_guard_mm && wf_front_close(s, in))
-    wf_turn_away(s, p, in, 0, WF_STEP_FOLLOW, out); /* an edge ahead: turn away first */
-  else
+  /* (later behaviour, as in the core: the front guard's turn holds) */
+  if (p->front_guard_mm && wf_front_close(s, in)) s->rise_count = WF_GUARD_HOLD_TICKS + 1u;
+  if (s->rise_count) {
+    --s->rise_count;
+    wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
+             (uint8_t)(WF_STEP_FOLLOW | WF_CENTRE), out);
+  } else {
     wf_drive(s, p, p->step3_v1_mrad_s, v2, WF_STEP_FOLLOW, out);
+  }
   out->e_k_mm = (int16_t)e;
 }
 
@@ -912,6 +920,9 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
     } else if (s->turned_ddeg > WF_ALIGN_MAX_TURN_DDEG) {
       wf_enter(s, WF_STEP_STOPPED);
       wf_output_stop(out);
+      return;
+    } else if (p->front_guard_mm && !WF_IS_POINT(p) && wf_obstacle_ahead(s, in)) {
+      wf_hit(s, p, out); /* (later behaviour, as in the core) */
       return;
     } else {
       wf_turn_away(s, p, in, p->step2_v1_mrad_s, WF_STEP_LEAVE, out);
