@@ -161,7 +161,7 @@ struct CompassConfig {
 enum class WallSide { Right, Left };  // which side of the robot the obstacle is on
 // What the controller drives to: the paper's target area (leave on the
 // heading, go on), or the target point (dead reckoning, its further work).
-enum class Goal { Area, Point };
+enum class Goal { Area, Point, Line };
 
 // The paper's algorithm parameters (section 4, Table 1), in SI units. The
 // control core works in fixed point; src/control converts these.

@@ -160,7 +160,9 @@ void set_beyond_paper(const Scenario& sc, wf_params_t& p) {
   p.blind_v2_mrad_s = fixed<uint16_t>(c.blind_v2, 1000.0);
   p.front_guard_mm = fixed<uint16_t>(c.front_guard, 1000.0);
   p.max_hits = static_cast<uint8_t>(c.max_hits);
-  p.goal = c.goal == Goal::Point ? WF_GOAL_POINT : WF_GOAL_AREA;
+  p.goal = c.goal == Goal::Point  ? WF_GOAL_POINT
+           : c.goal == Goal::Line ? WF_GOAL_LINE
+                                  : WF_GOAL_AREA;
   const double kPointMax = WF_POINT_MAX_MM;
   p.target_x_mm = clamped<int16_t>(sc.target.center.x - sc.start.x, 1000.0, -kPointMax, kPointMax);
   p.target_y_mm = clamped<int16_t>(sc.target.center.y - sc.start.y, 1000.0, -kPointMax, kPointMax);

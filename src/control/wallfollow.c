@@ -21,6 +21,9 @@
 #define WF_POINT_GOAL 1
 #endif
 #define WF_IS_POINT(p) (WF_POINT_GOAL && (p)->goal == WF_GOAL_POINT)
+/* The goals that keep the pose estimate: the point goal, and the area goal
+ * that leaves on the line (WF_GOAL_LINE). */
+#define WF_HAS_POSE(p) (WF_POINT_GOAL && (p)->goal != WF_GOAL_AREA)
 
 #if WF_ALIGN_HYST_DIV != (1 << WF_ALIGN_HYST_SHIFT)
 #error "Step 2's hysteresis shift assumes WF_ALIGN_HYST_DIV = 2^WF_ALIGN_HYST_SHIFT"
@@ -402,10 +405,11 @@ static int wf_extra_check(const wf_params_t *p) {
   if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u)
     return WF_EPARAM_DISTANCE;
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
-  if (p->goal != WF_GOAL_AREA && (p->goal != WF_GOAL_POINT || !WF_POINT_GOAL))
+  if (p->goal > WF_GOAL_LINE || (p->goal != WF_GOAL_AREA && !WF_POINT_GOAL))
     return WF_EPARAM_GOAL;
   if (!wf_speed_ok(p->turn_v2_mrad_s, 1)) return WF_EPARAM_SPEED;
   if (p->goal == WF_GOAL_AREA) return WF_OK;
+  if (p->goal == WF_GOAL_LINE) return p->half_tick_q10 < 1u ? WF_EPARAM_GEOMETRY : WF_OK;
   if (p->tolerance_mm < 1u || p->tolerance_mm > 2000u) return WF_EPARAM_GOAL;
   if (p->target_x_mm < -WF_POINT_MAX_MM || p->target_x_mm > WF_POINT_MAX_MM ||
       p->target_y_mm < -WF_POINT_MAX_MM || p->target_y_mm > WF_POINT_MAX_MM)
@@ -677,6 +681,17 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   s->mm_recip = c >= 11u ? (uint16_t)(655360UL / c) : 0u;
   s->leave_az_ddeg =
       wf_angle_add(p->target_az_ddeg, p->wall_side == WF_SIDE_RIGHT ? 900 : -900);
+  /* the pose goals' target: the point, or the line goal's point far along
+   * target_az (Q14 components times WF_LINE_FAR_MM / 2^14) */
+  if (WF_IS_POINT(p)) {
+    s->target_x_mm = p->target_x_mm;
+    s->target_y_mm = p->target_y_mm;
+  } else if (WF_HAS_POSE(p)) {
+    int16_t e, n;
+    wf_sincos(p->target_az_ddeg, &e, &n);
+    s->target_x_mm = (int16_t)(((int32_t)e * WF_LINE_FAR_MM) / 16384);
+    s->target_y_mm = (int16_t)(((int32_t)n * WF_LINE_FAR_MM) / 16384);
+  }
   k = ((uint32_t)p->half_track_um << 13) / p->wheel_radius_um; /* 4096 * 2b / r */
   s->k2br_q12 = k < 26000u ? (uint16_t)k : 0u; /* then the quotient < 2^16 */
 }
@@ -778,12 +793,12 @@ typedef struct {
   uint32_t d2;
 } wf_goal_t;
 
-static void wf_to_target(const wf_state_t *s, const wf_params_t *p, wf_goal_t *g) {
+static void wf_to_target(const wf_state_t *s, wf_goal_t *g) {
   uint16_t ax, ay;
   g->x_mm = wf_q10_mm(s->x_q10);
   g->y_mm = wf_q10_mm(s->y_q10);
-  g->dx = (int16_t)(p->target_x_mm - g->x_mm);
-  g->dy = (int16_t)(p->target_y_mm - g->y_mm);
+  g->dx = (int16_t)(s->target_x_mm - g->x_mm);
+  g->dy = (int16_t)(s->target_y_mm - g->y_mm);
   ax = (uint16_t)(g->dx < 0 ? -g->dx : g->dx);
   ay = (uint16_t)(g->dy < 0 ? -g->dy : g->dy);
   g->d2 = wf_mul16(ax, ax) + wf_mul16(ay, ay);
@@ -826,7 +841,7 @@ static int wf_hit(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g,
     out->events |= WF_EVENT_LIMIT;
     return 0;
   }
-  if (WF_IS_POINT(p)) {
+  if (WF_HAS_POSE(p)) {
     s->hit_d2 = g->d2;
     s->hit_x_mm = g->x_mm;
     s->hit_y_mm = g->y_mm;
@@ -846,14 +861,16 @@ static int wf_line_met(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g) 
   /* all within +-WF_POINT_MAX_MM: the differences fit 16 bits */
   int16_t px = (int16_t)(g->x_mm - s->hit_x_mm);
   int16_t py = (int16_t)(g->y_mm - s->hit_y_mm);
-  int16_t tx = (int16_t)(p->target_x_mm - s->hit_x_mm), ty = (int16_t)(p->target_y_mm - s->hit_y_mm);
+  int16_t tx = (int16_t)(s->target_x_mm - s->hit_x_mm), ty = (int16_t)(s->target_y_mm - s->hit_y_mm);
   int32_t a = (int32_t)px * ty, b = (int32_t)py * tx; /* (P-H) x (T-H) = a - b */
   if (!(s->flags2 & WF_G_SIDE)) {
     if (a != b) s->flags2 = (uint8_t)(s->flags2 | WF_G_SIDE | (a > b ? WF_G_SIDE_POS : 0u));
     return 0;
   }
   if ((s->flags2 & WF_G_SIDE_POS) ? a > b : a < b) return 0;
-  return g->d2 < s->hit_d2 - (s->hit_d2 >> 4);
+  /* the line goal's T is WF_LINE_FAR_MM away: 1/64 of |T - H|^2 is about
+   * 0.1 m closer there (the point goal's 1/16: 3 % of the way) */
+  return g->d2 < s->hit_d2 - (WF_IS_POINT(p) ? s->hit_d2 >> 4 : s->hit_d2 >> 6);
 }
 
 /* Straight drive toward target_az with the compass heading hold (Step 1 and
@@ -936,7 +953,7 @@ static void wf_step_align(wf_state_t *s, const wf_params_t *p, const wf_input_t 
  * (point goal). */
 static int wf_follow_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           const wf_goal_t *g) {
-  if (WF_IS_POINT(p)) return wf_line_met(s, p, g);
+  if (WF_HAS_POSE(p)) return wf_line_met(s, p, g);
   return wf_heading_reached(s, p, in->azimuth_ddeg, s->leave_az_ddeg);
 }
 
@@ -1025,7 +1042,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
    * at a steep angle comes and goes; Eq. 8 between two echoes would turn
    * back into it). rise_count (Step 2's) counts the hold down. */
   if (p->front_guard_mm && wf_front_close(s, in)) s->rise_count = WF_GUARD_HOLD_TICKS + 1u;
-  if (s->rise_count) {
+  if (p->front_guard_mm && s->rise_count) {
     --s->rise_count;
     wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
              (uint8_t)(WF_STEP_FOLLOW | WF_CENTRE), out);
@@ -1052,7 +1069,7 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
       wf_enter(s, WF_STEP_STOPPED);
       wf_output_stop(out);
       return;
-    } else if (p->front_guard_mm && !WF_IS_POINT(p) && wf_obstacle_ahead(s, in)) {
+    } else if (p->front_guard_mm && p->goal == WF_GOAL_AREA && wf_obstacle_ahead(s, in)) {
       wf_hit(s, p, g, out);
       return;
     } else {
@@ -1084,10 +1101,10 @@ void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_outpu
   if (!wf_input_valid(in)) return; /* safe stop, state untouched */
   if (s->step == WF_STEP_STOPPED || (s->flags & WF_F_BADPARAM)) return;
   if (s->flags & WF_F_PREV_AZ) daz = wf_angle_diff(in->azimuth_ddeg, s->prev_az_ddeg);
-  if (WF_IS_POINT(p)) {
+  if (WF_HAS_POSE(p)) {
     wf_pose_update(s, p, in, daz);
-    wf_to_target(s, p, &g);
-    if (wf_arrived(s, p, g.d2, out)) return;
+    wf_to_target(s, &g);
+    if (WF_IS_POINT(p) && wf_arrived(s, p, g.d2, out)) return;
   }
   switch (s->step) {
     case WF_STEP_TO_TARGET:

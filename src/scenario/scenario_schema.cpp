@@ -461,10 +461,13 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
   t.add("max_hits", &C::max_hits, integer(0, 255),
         "obstacle encounters (Eq. 6) before a safe stop; 0: no bound (the paper)");
   t.add("goal", &C::goal,
-        CodecPtr<Goal>(std::make_shared<Choice<Goal>>(std::vector<std::string>{"area", "point"},
-                                                      std::vector<Goal>{Goal::Area, Goal::Point})),
+        CodecPtr<Goal>(std::make_shared<Choice<Goal>>(
+            std::vector<std::string>{"area", "point", "line"},
+            std::vector<Goal>{Goal::Area, Goal::Point, Goal::Line})),
         "area: the paper (leave on the heading, drive on); point: dead reckoning to "
-        "target.x/y, leave on the hit-target line, stop within goal_tolerance");
+        "target.x/y, leave on the hit-target line, stop within goal_tolerance; line: the "
+        "area goal with dead reckoning, leaving where the line from the hit point along the "
+        "target heading is met again farther on (the paper's Fig. 8)");
   t.add("goal_tolerance", &C::goal_tolerance, number("m", closed(0.001, 2.0)),
         "point goal: stop when the pose estimate is this close to the target point (core: "
         "uint16 mm)");
@@ -569,10 +572,11 @@ void check_clearance(const Checker& c, const std::string&, const Scenario& s);
 // uint16 mm * 1024. The area goal uses neither.
 constexpr double kPointMaxMm = 16000.0;
 void check_point_goal(const Checker& c, const std::string&, const Scenario& s) {
-  if (s.controller.goal != Goal::Point) return;
+  if (s.controller.goal == Goal::Area) return;
   const double dx = std::round((s.target.center.x - s.start.x) * 1000.0);
   const double dy = std::round((s.target.center.y - s.start.y) * 1000.0);
-  if (!(std::fabs(dx) <= kPointMaxMm) || !(std::fabs(dy) <= kPointMaxMm))
+  if (s.controller.goal == Goal::Point &&
+      (!(std::fabs(dx) <= kPointMaxMm) || !(std::fabs(dy) <= kPointMaxMm)))
     c.fail("target", "with controller.goal point the target centre must lie within 16 m of the "
                      "start in x and in y, got (" + num(dx / 1000.0) + ", " + num(dy / 1000.0) +
                      ") m");
@@ -580,7 +584,7 @@ void check_point_goal(const Checker& c, const std::string&, const Scenario& s) {
   const double half_tick_q10 = std::round(half_tick_m * (1000.0 * 1024.0));
   if (!(half_tick_q10 >= 1.0 && half_tick_q10 <= 65535.0))
     c.fail("robot.encoder_ticks_per_rev",
-           "with controller.goal point half a tick of wheel travel (pi wheel_radius / ticks) "
+           "with controller.goal point or line half a tick of wheel travel (pi wheel_radius / ticks) "
            "must be in [0.0005, 64) mm, got " +
                num(half_tick_m * 1000.0) + " mm");
 }

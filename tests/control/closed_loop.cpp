@@ -38,6 +38,8 @@ Scenario named_scenario(const std::string& name) {
     s.controller.goal = Goal::Point;
     s.target.radius = s.controller.goal_tolerance;
     s.sim.stop_at_target = false;
+  } else if (name == "paper-line") {  // the paper's layout, leave on the line
+    s.controller.goal = Goal::Line;
   } else if (name == "box-point") {  // a wide rotated box: the area rule misses
     s.obstacles[0] = Obstacle{};
     s.obstacles[0].type = ObstacleType::Polygon;

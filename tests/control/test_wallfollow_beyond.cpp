@@ -200,7 +200,7 @@ TEST_F(Beyond, PoseEstimateFollowsHeadingAndEncoders) {
 }
 
 TEST_F(Beyond, ChecksTheNewParameters) {
-  p.goal = 2;
+  p.goal = 3;
   EXPECT_EQ(wf_params_check(&p), WF_EPARAM_GOAL);
   wf_params_default(&p);
   p.goal = WF_GOAL_POINT;
@@ -212,6 +212,82 @@ TEST_F(Beyond, ChecksTheNewParameters) {
   wf_params_default(&p);
   p.turn_v2_mrad_s = 0;
   EXPECT_EQ(wf_params_check(&p), WF_EPARAM_SPEED);
+}
+
+}  // namespace
+
+namespace {
+
+// Step 1: an edge only U1 hears (met off the axis) is a hit within the front
+// guard; the paper (front_guard 0) waits for both beams.
+TEST_F(Beyond, OneForwardSonarWithinTheFrontGuardIsAHit) {
+  init();
+  EXPECT_EQ(step(input(0, cm(20), kNo)).step, WF_STEP_TO_TARGET);  // beyond the guard
+  const wf_output_t o = step(input(0, cm(10), kNo));
+  EXPECT_EQ(o.step, WF_STEP_ALIGN);
+  EXPECT_TRUE(o.events & WF_EVENT_HIT);
+  p.front_guard_mm = 0;
+  init();
+  EXPECT_EQ(step(input(0, cm(10), kNo)).step, WF_STEP_TO_TARGET);
+  EXPECT_EQ(step(input(0, cm(10), cm(10))).step, WF_STEP_ALIGN);
+}
+
+// Step 3: the front guard's turn on the spot goes on for WF_GUARD_HOLD_TICKS
+// after U1/U2 fall silent (a steep face's echo comes and goes), then Eq. 8.
+TEST_F(Beyond, FrontGuardTurnHoldsPastTheLastEcho) {
+  init();
+  s.step = WF_STEP_FOLLOW;
+  EXPECT_EQ(step(input(1800, cm(10), kNo)).v1_mrad_s, 0);
+  for (unsigned k = 0; k < WF_GUARD_HOLD_TICKS; ++k) {
+    const wf_output_t o = step(input(1800));
+    EXPECT_EQ(o.v1_mrad_s, 0) << k;
+    EXPECT_EQ(o.v2_mrad_s, p.turn_v2_mrad_s) << k;
+  }
+  EXPECT_EQ(step(input(1800)).v1_mrad_s, p.step3_v1_mrad_s);
+}
+
+// Area goal, Step 4's turn toward the target: the obstacle just left, still
+// ahead of both beams, is a new hit (paper: the turn goes on blind).
+TEST_F(Beyond, AreaStep4TurnHearsEq6) {
+  for (uint16_t guard : {uint16_t{WF_DEFAULT_FRONT_GUARD_MM}, uint16_t{0}}) {
+    p.front_guard_mm = guard;
+    init();
+    s.step = WF_STEP_LEAVE;
+    const wf_output_t o = step(input(900, cm(20), cm(20)));
+    EXPECT_EQ(o.step, guard ? WF_STEP_ALIGN : WF_STEP_LEAVE) << guard;
+  }
+}
+
+// The line goal: the area goal's target heading (north), the pose from the
+// encoders; Step 3 ends where the line from H north is crossed again
+// farther on, not at the paper's leave heading.
+TEST_F(Beyond, LineGoalLeavesOnTheLineFromHAlongTheHeading) {
+  p.goal = WF_GOAL_LINE;
+  p.half_tick_q10 = 1024;  // a half tick = 1 mm
+  init();
+  EXPECT_EQ(s.target_y_mm, WF_LINE_FAR_MM);
+  EXPECT_EQ(s.target_x_mm, 0);
+  int32_t ticks = 0;  // cumulative, both wheels
+  auto drive = [&](uint16_t az, int mm, uint16_t u1 = kNo) {
+    const uint16_t side = s.step == WF_STEP_FOLLOW ? cm(10) : kNo;  // the wall
+    wf_input_t in = input(az, u1, u1, side, side);
+    ticks += mm;  // mm ticks each: 2 mm mm of travel
+    in.left_ticks = in.right_ticks = ticks;
+    return step(in);
+  };
+  drive(0, 0);
+  drive(0, 50);
+  EXPECT_TRUE(drive(0, 50, cm(20)).events & WF_EVENT_HIT);  // H at y = 0.2 m
+  s.step = WF_STEP_FOLLOW;  // (Step 2 skipped: only the leave rule is tested)
+  drive(2700, 0);
+  EXPECT_EQ(drive(2700, 50).step, WF_STEP_FOLLOW);  // 0.1 m west, off the line
+  EXPECT_EQ(drive(900, 0).step, WF_STEP_FOLLOW);    // the leave heading: not for this goal
+  drive(0, 0);
+  EXPECT_EQ(drive(0, 150).step, WF_STEP_FOLLOW);  // 0.3 m north, beside the line
+  drive(900, 0);
+  const wf_output_t o = drive(900, 75);  // 0.15 m east: across it 0.3 m on
+  EXPECT_EQ(o.step, WF_STEP_LEAVE);
+  EXPECT_TRUE(o.events & WF_EVENT_LEAVE);
 }
 
 }  // namespace

@@ -19,7 +19,7 @@
 
 namespace {
 
-static_assert(sizeof(wf_state_t) == 52, "wf_state_t has no padding to compare");
+static_assert(sizeof(wf_state_t) == 56, "wf_state_t has no padding to compare");
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");
 
 using Rng = std::mt19937_64;
@@ -206,6 +206,7 @@ TEST(WallfollowEquivalenceV2, DefaultsChecksAndInitAgree) {
     wf_params_t p = random_params(g);
     if (uni(g, 0, 1))
       reinterpret_cast<uint8_t*>(&p)[uni(g, 0, sizeof p - 1)] = static_cast<uint8_t>(uni(g, 0, 255));
+    if (p.goal == WF_GOAL_LINE) continue;  // newer than the reference (test_control_core)
     ASSERT_EQ(wf_params_check(&p), wf_ref2_params_check(&p));
     wf_state_t s1, s2;
     std::memset(&s1, 0x5A, sizeof s1);

@@ -239,7 +239,8 @@ TEST(SweepSpecsShipped, EveryShippedSpecLoadsAndConvexFamilyCasesAreValid) {
 TEST(SweepSpecsShipped, ConvexFamilyVariantsDrawTheSameLayouts) {
   const std::string dir = std::string(ECHORIG_SOURCE_DIR) + "/scenarios/sweeps/";
   const SweepSpec point = SweepSpec::load(dir + "convex-family.yaml");
-  for (const char* other : {"convex-family-area", "convex-family-echo", "convex-family-area-echo"}) {
+  for (const char* other : {"convex-family-area", "convex-family-echo", "convex-family-area-echo",
+                            "convex-family-line", "convex-family-line-echo"}) {
     const SweepSpec s = SweepSpec::load(dir + other + ".yaml");
     ASSERT_EQ(s.size(), point.size()) << other;
     for (int64_t i = 0; i < s.size(); i += 97) {
@@ -257,6 +258,8 @@ TEST(SweepSpecsShipped, ConvexFamilyVariantsDrawTheSameLayouts) {
   EXPECT_EQ(c.scenario.target.radius, 0.05);
   EXPECT_EQ(SweepSpec::load(dir + "convex-family-area.yaml").make_case(3).scenario.controller.goal,
             Goal::Area);
+  EXPECT_EQ(SweepSpec::load(dir + "convex-family-line-echo.yaml").make_case(3).scenario.controller.goal,
+            Goal::Line);
   EXPECT_EQ(SweepSpec::load(dir + "convex-family-echo.yaml").make_case(3).scenario.sonar.model,
             SonarModel::Echo);
 }

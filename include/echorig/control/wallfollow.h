@@ -112,7 +112,12 @@ typedef struct {
                                  point goal: toward the point) */
 } wf_params_t;
 
-enum { WF_GOAL_AREA = 0, WF_GOAL_POINT = 1 };
+/* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
+ * pose estimate: Step 3 ends where the line from H toward a point
+ * WF_LINE_FAR_MM along target_az from the start is met again, closer to
+ * it (Bug2's M-line, the paper's Fig. 8 with T far away); then Step 4 as
+ * in the area goal. */
+enum { WF_GOAL_AREA = 0, WF_GOAL_POINT = 1, WF_GOAL_LINE = 2 };
 
 typedef struct {
   uint32_t tick;                      /* control tick k */
@@ -203,6 +208,7 @@ typedef struct {
 #define WF_PF_PIVOT_DDEG 450 /* farther off the bearing: turn on the spot */
 #define WF_PF_RAMP_MM 256    /* the approach slows down inside this */
 #define WF_POINT_MAX_MM 16000 /* |target|, |estimate| (east, north) at most */
+#define WF_LINE_FAR_MM 12000 /* WF_GOAL_LINE: the target point's distance */
 
 /* Defaults of the parameters beyond the paper (wf_params_default and
  * ControllerConfig agree; docs/paper-reproduction.md has the sweeps). */
@@ -245,6 +251,7 @@ typedef struct {
   int16_t hit_x_mm, hit_y_mm; /* H, the last hit point */
   uint8_t flags2;            /* internal WF_G_* bits (wallfollow.c) */
   uint8_t hits;              /* HIT events so far */
+  int16_t target_x_mm, target_y_mm; /* pose goals' target point (wf_init) */
 } wf_state_t;
 
 /* The paper's parameters (Table 1, section 5) and this project's defaults

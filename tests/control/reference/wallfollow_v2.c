@@ -568,6 +568,10 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
       wf_angle_add(p->target_az_ddeg, p->wall_side == WF_SIDE_RIGHT ? 900 : -900);
   k = ((uint32_t)p->half_track_um << 13) / p->wheel_radius_um; /* 4096 * 2b / r */
   s->k2br_q12 = k < 26000u ? (uint16_t)k : 0u; /* then the quotient < 2^16 */
+  if (WF_IS_POINT(p)) { /* (later state, as in the core: the target point) */
+    s->target_x_mm = p->target_x_mm;
+    s->target_y_mm = p->target_y_mm;
+  }
 }
 
 void wf_init(wf_state_t *s, const wf_params_t *p) {
@@ -897,7 +901,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
     s->flags = (uint8_t)(s->flags & ~WF_F_E_PREV);
   /* (later behaviour, as in the core: the front guard's turn holds) */
   if (p->front_guard_mm && wf_front_close(s, in)) s->rise_count = WF_GUARD_HOLD_TICKS + 1u;
-  if (s->rise_count) {
+  if (p->front_guard_mm && s->rise_count) {
     --s->rise_count;
     wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
              (uint8_t)(WF_STEP_FOLLOW | WF_CENTRE), out);
