@@ -1069,11 +1069,7 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
       wf_enter(s, WF_STEP_STOPPED);
       wf_output_stop(out);
       return;
-<<<<<<< HEAD
     } else if (p->front_guard_mm && p->goal == WF_GOAL_AREA && wf_obstacle_ahead(s, in)) {
-=======
-    } else if (p->front_guard_mm && !WF_IS_POINT(p) && wf_obstacle_ahead(s, in)) {
->>>>>>> ctrl-fg
       wf_hit(s, p, g, out);
       return;
     } else {
