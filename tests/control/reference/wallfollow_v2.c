@@ -568,6 +568,10 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
       wf_angle_add(p->target_az_ddeg, p->wall_side == WF_SIDE_RIGHT ? 900 : -900);
   k = ((uint32_t)p->half_track_um << 13) / p->wheel_radius_um; /* 4096 * 2b / r */
   s->k2br_q12 = k < 26000u ? (uint16_t)k : 0u; /* then the quotient < 2^16 */
+  if (WF_IS_POINT(p)) { /* (later state, as in the core: the target point) */
+    s->target_x_mm = p->target_x_mm;
+    s->target_y_mm = p->target_y_mm;
+  }
 }
 
 void wf_init(wf_state_t *s, const wf_params_t *p) {
