@@ -1,6 +1,10 @@
 // echorig run benchmark, as ratios measured in one run:
 //  - BM_InProcess: the paper scenario in one loop (World + wf_step), no
 //    transport (real_time_factor);
+//  - BM_SweepCase: the same scenario as one `echorig sweep` case (the loop
+//    plus the message values, the ground-truth distance and the recorder
+//    that make its row equal `echorig run`'s); its real_time_factor over
+//    BM_InProcess's is a sweep's per-core fraction of the in-process rate;
 //  - BM_LcmPattern: two trivial processes exchanging exactly the sim's
 //    per-tick messages in lockstep (4 out with the real sizes, 2 back), the
 //    transport's bound (ticks_per_s);
@@ -31,6 +35,7 @@
 #include "echorig/run/supervisor.hpp"
 #include "echorig/scenario.hpp"
 #include "echorig/scenario_io.hpp"
+#include "echorig/sweep/run_case.hpp"
 #include "echorig/world.hpp"
 
 // lcm-gen's code is not -Wconversion clean.
@@ -93,6 +98,21 @@ void BM_InProcess(benchmark::State& st) {
   st.counters["sim_s_per_run"] = sim_s / static_cast<double>(st.iterations());
 }
 BENCHMARK(BM_InProcess)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+
+// ---- one sweep case of the same scenario, in process
+void BM_SweepCase(benchmark::State& st) {
+  const auto sc = load();
+  double sim_s = 0.0, wall_s = 0.0;
+  for (auto _ : st) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const echorig::sweep::CaseRun r = echorig::sweep::run_case(sc, false);
+    wall_s += secs_since(t0);
+    sim_s += r.summary.sim_time_s;
+    benchmark::DoNotOptimize(r);
+  }
+  st.counters["real_time_factor"] = sim_s / wall_s;
+}
+BENCHMARK(BM_SweepCase)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 size_t count_lines(const std::string& path) {
   std::ifstream in(path);

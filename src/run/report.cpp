@@ -178,9 +178,12 @@ void add_failures(Summary& s) {
 RunRecorder::RunRecorder(const Scenario& scenario) : scenario_(scenario) {}
 
 TickRow& RunRecorder::row(int64_t tick) {
-  auto it = rows_.find(tick);
+  // Messages come mostly in tick order: the newest row, or one after it,
+  // needs no search of the map.
+  if (!rows_.empty() && rows_.rbegin()->first == tick) return rows_.rbegin()->second;
+  auto it = (rows_.empty() || rows_.rbegin()->first < tick) ? rows_.end() : rows_.find(tick);
   if (it == rows_.end()) {
-    it = rows_.emplace(tick, TickRow{}).first;
+    it = rows_.emplace_hint(rows_.end(), tick, TickRow{});
     it->second.tick = tick;
   }
   return it->second;
