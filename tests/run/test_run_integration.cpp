@@ -509,6 +509,16 @@ TEST(RunOneUrl, AnotherRunsMessagesAreIgnoredCountedAndReported) {
   EXPECT_GT(s["ticks_in_step"][3].get<int64_t>(), 0);
 }
 
+// A flood buffered for even a second would be hundreds of MB; the limit
+// leaves room for one batch of the recorder's receive buffer, and for the
+// shadow memory and quarantine of AddressSanitizer, which roughly double a
+// process's resident size.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr long kFloodRssLimitKb = 160 * 1024;
+#else
+constexpr long kFloodRssLimitKb = 80 * 1024;
+#endif
+
 TEST(RunOneUrl, AFloodOnAnUnrelatedChannelIsNeitherBufferedNorRecorded) {
   ScopedDir scoped;
   const std::string& dir = scoped.path;
@@ -538,7 +548,7 @@ TEST(RunOneUrl, AFloodOnAnUnrelatedChannelIsNeitherBufferedNorRecorded) {
   EXPECT_LT(file_size(out + "/run.lcmlog"), 2 * 1024 * 1024);
   struct rusage ru {};
   ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &ru), 0);
-  EXPECT_LT(ru.ru_maxrss, 80 * 1024) << "KB: the largest of echorig and its children";
+  EXPECT_LT(ru.ru_maxrss, kFloodRssLimitKb) << "KB: the largest of echorig and its children";
 }
 
 // Two whole runs started together on one URL: each either succeeds or fails
