@@ -117,10 +117,10 @@ class Loop {
 
 CaseRun run_case(const Scenario& sc, bool keep_rows) {
   Loop loop(sc);
-  const report::RunRecorder& rec = loop.run();
+  report::RunRecorder& rec = loop.run();
   CaseRun r;
   r.summary = rec.summarize("native", 0.0, 0.0);
-  if (keep_rows) r.rows = rec.rows();
+  if (keep_rows) r.rows = rec.take_rows();
   return r;
 }
 

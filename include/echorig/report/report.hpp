@@ -18,6 +18,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "echorig/bridge/messages.hpp"
@@ -141,6 +142,9 @@ class RunRecorder {
 
   bool run_finished() const { return run_finished_; }
   const std::map<int64_t, TickRow>& rows() const { return rows_; }
+  // Hands the rows over (the recorder is left without any): for a caller
+  // that has summarized and keeps only the rows.
+  std::map<int64_t, TickRow> take_rows() { return std::move(rows_); }
   const std::vector<Event>& events() const { return events_; }
   // Latest ROBOT_STATE, or nullptr before the first.
   const TickRow* latest_state() const;
