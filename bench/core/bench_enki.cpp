@@ -15,6 +15,13 @@
 // "cpu_time_factor" (simulated s per CPU s of this thread: on a shared
 // machine the wall clock also counts time spent waiting for a core); the
 // program ends with the ratios echorig / Enki of both.
+//
+// `bench_enki --once=enki|rays|echo` runs exactly one of those runs and no
+// benchmark, for instruction counts that do not drift with the machine:
+//   valgrind --tool=callgrind --callgrind-out-file=/tmp/cg.%p
+//     --toggle-collect='*run_once*' build/release/bench/core/bench_enki --once=rays
+// (the total "Ir" is one run's instructions; the ratio Enki / echorig of
+// two such counts is the repeatable form of the speed ratio).
 #include <benchmark/benchmark.h>
 #include <enki/PhysicalEngine.h>
 #include <enki/robots/thymio2/Thymio2.h>
@@ -24,6 +31,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <string>
 
 #include "echorig/control/core_io.hpp"
 #include "echorig/control/wallfollow.h"
@@ -78,25 +87,52 @@ void control_thymio(Enki::Thymio2& t) {
   }
 }
 
+// One Enki run; simulated seconds.
+__attribute__((noinline)) double enki_run_once() {
+  Enki::World world(400.0, 500.0);
+  world.setRandomSeed(1);
+  world.addObject(make_hexagon(200.0, 250.0, 50.0));
+  auto* thymio = new Enki::Thymio2;
+  thymio->pos = Enki::Point(200.0, 120.0);
+  thymio->angle = M_PI / 2.0;
+  world.addObject(thymio);
+  const int periods = static_cast<int>(std::lround(kSimSeconds / 0.1));
+  for (int k = 0; k < periods; ++k) {
+    control_thymio(*thymio);
+    world.step(0.1, 20);  // 20 physics steps of 5 ms, sensors once
+  }
+  benchmark::DoNotOptimize(thymio->pos.x);
+  return periods * 0.1;
+}
+
+// One in-process echorig run of `sc`; simulated seconds.
+__attribute__((noinline)) double echorig_run_once(const echorig::Scenario& sc) {
+  echorig::World w(sc);
+  const wf_params_t p = echorig::to_core_params(sc);
+  wf_state_t s;
+  wf_init(&s, &p);
+  while (w.time_s() < sc.sim.duration && !(sc.sim.stop_at_target && w.target_reached())) {
+    const wf_input_t in = echorig::to_core_input(w.sense());
+    wf_output_t out;
+    wf_step(&s, &p, &in, &out);
+    w.set_command({out.left_pulse_us, out.right_pulse_us});
+    w.advance_control_period();
+  }
+  return w.time_s();
+}
+
+echorig::Scenario paper_scenario(int model) {
+  echorig::Scenario sc = echorig::default_scenario();
+  sc.sonar.model = model == 0 ? echorig::SonarModel::Rays : echorig::SonarModel::Echo;
+  return sc;
+}
+
 void BM_EnkiThymio2(benchmark::State& st) {
   double sim_s = 0.0, wall_s = 0.0, cpu_s = 0.0;
   for (auto _ : st) {
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = thread_cpu_s();
-    Enki::World world(400.0, 500.0);
-    world.setRandomSeed(1);
-    world.addObject(make_hexagon(200.0, 250.0, 50.0));
-    auto* thymio = new Enki::Thymio2;
-    thymio->pos = Enki::Point(200.0, 120.0);
-    thymio->angle = M_PI / 2.0;
-    world.addObject(thymio);
-    const int periods = static_cast<int>(std::lround(kSimSeconds / 0.1));
-    for (int k = 0; k < periods; ++k) {
-      control_thymio(*thymio);
-      world.step(0.1, 20);  // 20 physics steps of 5 ms, sensors once
-    }
-    benchmark::DoNotOptimize(thymio->pos.x);
-    sim_s += periods * 0.1;
+    sim_s += enki_run_once();
     wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     cpu_s += thread_cpu_s() - c0;
   }
@@ -105,25 +141,13 @@ void BM_EnkiThymio2(benchmark::State& st) {
 BENCHMARK(BM_EnkiThymio2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 void BM_EchorigInProcess(benchmark::State& st) {
-  echorig::Scenario sc = echorig::default_scenario();
   const int model = st.range(0) == 0 ? 0 : 1;
-  sc.sonar.model = model == 0 ? echorig::SonarModel::Rays : echorig::SonarModel::Echo;
+  const echorig::Scenario sc = paper_scenario(model);
   double sim_s = 0.0, wall_s = 0.0, cpu_s = 0.0;
   for (auto _ : st) {
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = thread_cpu_s();
-    echorig::World w(sc);
-    const wf_params_t p = echorig::to_core_params(sc);
-    wf_state_t s;
-    wf_init(&s, &p);
-    while (w.time_s() < sc.sim.duration && !(sc.sim.stop_at_target && w.target_reached())) {
-      const wf_input_t in = echorig::to_core_input(w.sense());
-      wf_output_t out;
-      wf_step(&s, &p, &in, &out);
-      w.set_command({out.left_pulse_us, out.right_pulse_us});
-      w.advance_control_period();
-    }
-    sim_s += w.time_s();
+    sim_s += echorig_run_once(sc);
     wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     cpu_s += thread_cpu_s() - c0;
   }
@@ -135,6 +159,19 @@ BENCHMARK(BM_EchorigInProcess)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->M
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::strncmp(argv[1], "--once=", 7) == 0) {
+    const std::string what = argv[1] + 7;
+    double sim_s = -1.0;
+    if (what == "enki") sim_s = enki_run_once();
+    if (what == "rays") sim_s = echorig_run_once(paper_scenario(0));
+    if (what == "echo") sim_s = echorig_run_once(paper_scenario(1));
+    if (sim_s < 0.0) {
+      std::fprintf(stderr, "bench_enki: --once takes enki, rays or echo\n");
+      return 2;
+    }
+    std::printf("%s: one run, %.2f simulated s\n", what.c_str(), sim_s);
+    return 0;
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

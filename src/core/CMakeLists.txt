@@ -10,6 +10,7 @@ add_library(echorig_core STATIC
   sonar.cpp
   sonar_echo.cpp
   world.cpp
+  box2d_ray.cpp
 )
 add_library(echorig::core ALIAS echorig_core)
 target_include_directories(echorig_core PUBLIC ${ECHORIG_SOURCE_DIR}/include)

@@ -30,6 +30,8 @@
 
 #include <box2d/box2d.h>
 
+#include "box2d_ray.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -52,8 +54,9 @@ namespace {
 constexpr double kUnitsPerMeter = 10.0;
 constexpr int kVelocityIterations = 8;
 constexpr int kPositionIterations = 3;
-// Fixture user data: 0 = robot, i + 1 = obstacle i, obstacles.size() + 1 =
-// the arena.
+// Obstacle tags: 0 = robot, i + 1 = obstacle i, obstacles.size() + 1 = the
+// arena. A fixture's user data is 0 for the robot and k + 1 for the k-th
+// static fixture (World::Impl::statics, which holds its tag).
 constexpr uintptr_t kRobotTag = 0;
 constexpr uintptr_t kNoTag = ~uintptr_t{0};
 // Where Box2D asserts or produces NaN. Validation is the scenario schema's
@@ -105,20 +108,29 @@ bool polygon_ok_for_box2d(const std::vector<b2Vec2>& v) {
   return std::fabs(0.5 * area) > 1e-4;
 }
 
-// Collects the fixtures whose broad-phase box meets a sonar cone's box,
-// except the robot's own: the few candidates every ray of that scan is then
-// tested against directly (b2World::RayCast would walk the tree per ray).
+// A static fixture: the obstacle it belongs to and its ray target.
+struct StaticFixture {
+  uintptr_t tag = kNoTag;
+  detail::RayTarget ray;
+};
+
+// Collects, in the broad phase's order, the static fixtures whose box meets
+// a sonar cone's box (never the robot's own): the few candidates every ray
+// of that scan is then tested against directly (b2World::RayCast would walk
+// the tree per ray).
 class ConeCandidates : public b2QueryCallback {
  public:
-  ConeCandidates(const b2Fixture* ignore, std::vector<b2Fixture*>& out) : ignore_(ignore), out_(out) {}
+  ConeCandidates(const std::vector<StaticFixture>& statics, std::vector<size_t>& out)
+      : statics_(statics), out_(out) {}
   bool ReportFixture(b2Fixture* fixture) override {
-    if (fixture != ignore_) out_.push_back(fixture);
+    const uintptr_t k = fixture->GetUserData().pointer;
+    if (k >= 1 && k <= statics_.size()) out_.push_back(k - 1);
     return true;
   }
 
  private:
-  const b2Fixture* ignore_;
-  std::vector<b2Fixture*>& out_;
+  const std::vector<StaticFixture>& statics_;
+  std::vector<size_t>& out_;
 };
 
 }  // namespace
@@ -134,9 +146,10 @@ struct World::Impl : public b2ContactListener {
   void build_obstacles();
   void add_closed_polygon(b2Body* body, const std::vector<Vec2>& ring, uintptr_t tag);
   void add_edge(b2Body* body, Vec2 a, Vec2 b, uintptr_t tag);
+  void add_static_fixture(b2Body* body, b2FixtureDef& fd, uintptr_t tag);
   void ping_group(size_t g);
-  bool cone_rays(const SonarPose& sp);
-  double nearest_ray_range(const SonarPose& sp);
+  bool cone_rays(const SonarPose& sp, size_t sensor);
+  double nearest_ray_range(const SonarPose& sp, size_t sensor);
   void update_compass();
   void emit(SimEventType type, std::string detail);
   std::string body_name(uintptr_t tag) const;
@@ -145,27 +158,21 @@ struct World::Impl : public b2ContactListener {
   double y() const { return from_b2(rb.p).y; }
   double theta() const { return wrap_pi(static_cast<double>(rb.a)); }
   void push_body();
-  // cos and sin of an angle, remembered for the last few distinct angles:
-  // the heading changes only while turning, and sensors share yaws.
+  // cos and sin of an angle, remembered for the angle last asked for in one
+  // slot: the heading changes only while turning, so a slot per use (the
+  // heading, the pinging pose, each sensor's axis) mostly hits.
   struct Trig {
     double angle = 0.0, c = 1.0, s = 0.0;
+    bool same(double a) const { return angle == a && std::signbit(angle) == std::signbit(a); }
+    const Trig& at(double a) {
+      if (!same(a)) *this = {a, std::cos(a), std::sin(a)};
+      return *this;
+    }
   };
-  std::array<Trig, 5> trig_memo{};
-  size_t trig_next = 0;
-  const Trig& trig(double angle) {
-    for (const Trig& t : trig_memo)
-      if (t.angle == angle && std::signbit(t.angle) == std::signbit(angle)) return t;
-    Trig& t = trig_memo[trig_next];
-    trig_next = (trig_next + 1) % trig_memo.size();
-    t = {angle, std::cos(angle), std::sin(angle)};
-    return t;
-  }
-  Trig heading_memo;
-  const Trig& heading_trig(double angle) {
-    if (heading_memo.angle != angle || std::signbit(heading_memo.angle) != std::signbit(angle))
-      heading_memo = {angle, std::cos(angle), std::sin(angle)};
-    return heading_memo;
-  }
+  Trig heading_memo, pose_memo;
+  std::array<Trig, kSonarCount> axis_memo{};
+  const Trig& heading_trig(double angle) { return heading_memo.at(angle); }
+  const Trig& trig(double angle) { return pose_memo.at(angle); }
   void move(double vx, double vy, double w);
   void pull_body();
 
@@ -198,6 +205,7 @@ struct World::Impl : public b2ContactListener {
   b2World world{b2Vec2(0.0f, 0.0f)};
   b2Body* robot = nullptr;
   b2Fixture* robot_fixture = nullptr;
+  std::vector<StaticFixture> statics;  // user data k + 1 = statics[k]
   std::vector<int> contacts;  // per tag (obstacles..., arena)
   int total_contacts = 0;
 
@@ -215,14 +223,19 @@ struct World::Impl : public b2ContactListener {
   std::vector<Vec2> ray_dirs;  // sensor-frame ray directions
   double ray_reach = 0.0;      // m, cast length (see sonar_ray_reach_m)
   double ray_min_cos = 0.0;    // cos of max_incidence_deg
-  // Scratch of one scan (kept to avoid allocating per ping).
-  std::vector<Vec2> ray_world_dirs;
+  // Per sensor: its rays' world directions for the axis angle last used
+  // (axis_memo[i].angle); valid while that angle does not change.
+  std::array<std::vector<Vec2>, kSonarCount> axis_dirs{};
+  std::array<bool, kSonarCount> axis_dirs_ok{};
+  // Scratch of one scan (sized once, so pings do not allocate).
   std::vector<b2Vec2> ray_p2;
   std::vector<char> ray_ok;
   b2Vec2 ray_p1{0.0f, 0.0f};
   b2AABB cone_box;
-  std::vector<b2Fixture*> candidates;
-  std::vector<b2AABB> candidate_boxes;
+  std::vector<size_t> candidate_index;          // into statics
+  std::vector<detail::ScanTarget> candidates;  // [0, n_candidates) in use
+  size_t n_candidates = 0;
+  void find_candidates();
   // Echo model: the scene as sonar targets, the group's poses, scratch.
   std::unique_ptr<SonarEcho> echo;
   std::vector<SonarEcho::View> group_poses;
@@ -309,6 +322,9 @@ World::Impl::Impl(const Scenario& s)
 
   build_obstacles();
   ray_dirs = sonar_ray_directions(sc.sonar);
+  for (auto& d : axis_dirs) d.resize(ray_dirs.size());
+  ray_p2.resize(ray_dirs.size());
+  ray_ok.resize(ray_dirs.size());
   if (sc.sonar.model == SonarModel::Echo)
     echo = std::make_unique<SonarEcho>(sc.sonar, make_sonar_scene(sc.obstacles, sc.arena));
   ray_reach = sonar_ray_reach_m(sc.sonar);
@@ -334,8 +350,13 @@ void World::Impl::add_edge(b2Body* body, Vec2 a, Vec2 b, uintptr_t tag) {
   b2FixtureDef fd;
   fd.shape = &e;
   fd.friction = 0.2f;
-  fd.userData.pointer = tag;
-  body->CreateFixture(&fd);
+  add_static_fixture(body, fd, tag);
+}
+
+void World::Impl::add_static_fixture(b2Body* body, b2FixtureDef& fd, uintptr_t tag) {
+  fd.userData.pointer = statics.size() + 1;
+  const b2Fixture* f = body->CreateFixture(&fd);
+  statics.push_back({tag, detail::make_ray_target(f)});
 }
 
 void World::Impl::add_closed_polygon(b2Body* body, const std::vector<Vec2>& ring, uintptr_t tag) {
@@ -351,8 +372,7 @@ void World::Impl::add_closed_polygon(b2Body* body, const std::vector<Vec2>& ring
     b2FixtureDef fd;
     fd.shape = &shape;
     fd.friction = 0.2f;
-    fd.userData.pointer = tag;
-    body->CreateFixture(&fd);
+    add_static_fixture(body, fd, tag);
     return true;
   };
   std::vector<Vec2> r = ring;
@@ -396,8 +416,7 @@ void World::Impl::build_obstacles() {
         b2FixtureDef fd;
         fd.shape = &c;
         fd.friction = 0.2f;
-        fd.userData.pointer = tag;
-        body->CreateFixture(&fd);
+        add_static_fixture(body, fd, tag);
         break;
       }
       case ObstacleType::Wall:
@@ -488,9 +507,10 @@ void World::Impl::pull_body() {
 void World::Impl::on_contact(b2Contact* c, int delta) {
   b2Fixture* a = c->GetFixtureA();
   b2Fixture* b = c->GetFixtureB();
-  uintptr_t other = kNoTag;
-  if (a == robot_fixture) other = b->GetUserData().pointer;
-  else if (b == robot_fixture) other = a->GetUserData().pointer;
+  uintptr_t k = 0;
+  if (a == robot_fixture) k = b->GetUserData().pointer;
+  else if (b == robot_fixture) k = a->GetUserData().pointer;
+  const uintptr_t other = k >= 1 && k <= statics.size() ? statics[k - 1].tag : kNoTag;
   if (other == kNoTag || other == kRobotTag || other >= contacts.size()) return;
   pending.emplace_back(other, delta);
 }
@@ -519,7 +539,7 @@ void World::Impl::ping_group(size_t g) {
     const size_t i = static_cast<size_t>(idx);
     const SonarPose sp =
         sonar_world_pose(sc.sonar.mounts[i], px, py, th, robot_trig.c, robot_trig.s);
-    sonar[i] = sonar_measure(sc.sonar, nearest_ray_range(sp), sonar_rng[i], utime);
+    sonar[i] = sonar_measure(sc.sonar, nearest_ray_range(sp, i), sonar_rng[i], utime);
   }
 }
 
@@ -535,7 +555,7 @@ void World::Impl::ping_group_echo(size_t g) {
     group_index.push_back(static_cast<size_t>(idx));
     const SonarPose sp = sonar_world_pose(sc.sonar.mounts[group_index.back()], px, py, th,
                                           robot_trig.c, robot_trig.s);
-    const Trig& t = trig(sp.angle);
+    const Trig& t = axis_memo[group_index.back()].at(sp.angle);
     group_poses.push_back({sp.origin, {t.c, t.s}});
   }
   if (echo_meet.size() != sc.sonar.groups.size()) echo_meet.resize(sc.sonar.groups.size());
@@ -560,7 +580,7 @@ void World::Impl::ping_list_echo(const std::vector<int>& sensors) {
     index.push_back(static_cast<size_t>(idx));
     const SonarPose sp =
         sonar_world_pose(sc.sonar.mounts[index.back()], px, py, th, robot_trig.c, robot_trig.s);
-    const Trig& t = trig(sp.angle);
+    const Trig& t = axis_memo[index.back()].at(sp.angle);
     poses.push_back({sp.origin, {t.c, t.s}});
   }
   const std::vector<char> meet = echo->beams_meet(poses);
@@ -573,80 +593,113 @@ void World::Impl::ping_list_echo(const std::vector<int>& sensors) {
 // The rays of one scan in Box2D units, with the box that holds them all.
 // Box2D asserts on a zero-length (or non-finite) ray: a sensor whose range is
 // below float resolution, or a pose far outside the world, casts nothing.
-bool World::Impl::cone_rays(const SonarPose& sp) {
+bool World::Impl::cone_rays(const SonarPose& sp, size_t sensor) {
   if (!finite_point(sp.origin)) return false;
-  const Trig& t = trig(sp.angle);
-  const double c = t.c, s = t.s;
-  ray_p1 = to_b2(sp.origin);
-  cone_box.lowerBound = cone_box.upperBound = ray_p1;
-  ray_ok.assign(ray_dirs.size(), 0);
-  ray_world_dirs.resize(ray_dirs.size());
-  ray_p2.resize(ray_dirs.size());
+  const size_t n = ray_dirs.size();
+  Vec2* dirs = axis_dirs[sensor].data();
+  // The sensor's rays turn only with its axis: rotate them when it moved.
+  if (!axis_dirs_ok[sensor] || !axis_memo[sensor].same(sp.angle)) {
+    const Trig& t = axis_memo[sensor].at(sp.angle);
+    const double c = t.c, s = t.s;
+    for (size_t k = 0; k < n; ++k) {
+      const Vec2 d = ray_dirs[k];
+      dirs[k] = {c * d.x - s * d.y, s * d.x + c * d.y};
+    }
+    axis_dirs_ok[sensor] = true;
+  }
+  const b2Vec2 p1 = to_b2(sp.origin);
+  const double ox = sp.origin.x, oy = sp.origin.y, reach = ray_reach;
+  // Directions are at most sqrt(2) long: from well inside the finite range
+  // every end point is finite and in range too.
+  const bool inside = std::fabs(ox) < 1e5 && std::fabs(oy) < 1e5 && std::fabs(reach) < 1e5;
+  b2Vec2 lo = p1, hi = p1;
+  b2Vec2* p2s = ray_p2.data();
+  char* ok = ray_ok.data();
   bool any = false;
-  for (size_t k = 0; k < ray_dirs.size(); ++k) {
-    const Vec2 d = ray_dirs[k];
-    const Vec2 dir{c * d.x - s * d.y, s * d.x + c * d.y};
-    const Vec2 end{sp.origin.x + ray_reach * dir.x, sp.origin.y + ray_reach * dir.y};
-    if (!finite_point(end)) continue;
+  for (size_t k = 0; k < n; ++k) {
+    const Vec2 end{ox + reach * dirs[k].x, oy + reach * dirs[k].y};
     const b2Vec2 p2 = to_b2(end);
-    if (!((p2 - ray_p1).LengthSquared() > 0.0f)) continue;
-    ray_world_dirs[k] = dir;
-    ray_p2[k] = p2;
-    ray_ok[k] = 1;
-    cone_box.lowerBound = b2Min(cone_box.lowerBound, p2);
-    cone_box.upperBound = b2Max(cone_box.upperBound, p2);
+    const bool valid = (inside || finite_point(end)) && (p2 - p1).LengthSquared() > 0.0f;
+    ok[k] = valid;
+    if (!valid) continue;
+    p2s[k] = p2;
+    lo = b2Min(lo, p2);
+    hi = b2Max(hi, p2);
     any = true;
   }
+  ray_p1 = p1;
+  cone_box.lowerBound = lo;
+  cone_box.upperBound = hi;
   return any;
+}
+
+// The static fixtures the scan's rays may meet, in the broad phase's order
+// (which decides between equally near hits): those whose box meets the
+// cone's box, for a ray's box lies inside the cone's. With at most one such
+// fixture among a few there is no order to keep and no need to ask Box2D.
+void World::Impl::find_candidates() {
+  constexpr size_t kFewStatics = 16;
+  n_candidates = 0;
+  size_t only = 0, found = 0;
+  if (statics.size() <= kFewStatics) {
+    for (size_t k = 0; k < statics.size() && found < 2; ++k) {
+      if (!b2TestOverlap(cone_box, statics[k].ray.box)) continue;
+      only = k;
+      ++found;
+    }
+    if (found == 0) return;
+    if (found == 1) {
+      if (candidates.empty()) candidates.resize(1);
+      candidates[0].start(statics[only].ray, ray_p1);
+      n_candidates = 1;
+      return;
+    }
+  }
+  candidate_index.clear();
+  ConeCandidates query(statics, candidate_index);
+  world.QueryAABB(&query, cone_box);
+  if (candidates.size() < candidate_index.size()) candidates.resize(candidate_index.size());
+  for (size_t k : candidate_index) {
+    if (!b2TestOverlap(cone_box, statics[k].ray.box)) continue;
+    candidates[n_candidates++].start(statics[k].ray, ray_p1);
+  }
 }
 
 // Nearest valid ray hit (m) of one scan, or -1. Same result as one
 // b2World::RayCast per ray keeping the closest fixture: a fixture's hit
-// fraction does not depend on the clip fraction it is tested with.
-double World::Impl::nearest_ray_range(const SonarPose& sp) {
-  if (!cone_rays(sp)) return -1.0;
-  candidates.clear();
-  ConeCandidates query(robot_fixture, candidates);
-  world.QueryAABB(&query, cone_box);
-  if (candidates.empty()) return -1.0;
-  candidate_boxes.clear();
-  for (b2Fixture* f : candidates) {
-    b2AABB box = f->GetAABB(0);
-    for (int32 child = 1; child < f->GetShape()->GetChildCount(); ++child) box.Combine(f->GetAABB(child));
-    candidate_boxes.push_back(box);
-  }
+// fraction does not depend on the clip fraction it is tested with, and the
+// candidates come in the broad phase's order, so ties resolve as there.
+double World::Impl::nearest_ray_range(const SonarPose& sp, size_t sensor) {
+  if (!cone_rays(sp, sensor)) return -1.0;
+  find_candidates();
+  if (n_candidates == 0) return -1.0;
+  const Vec2* dirs = axis_dirs[sensor].data();
+  const b2Vec2* p2s = ray_p2.data();
+  const char* ok = ray_ok.data();
+  const detail::ScanTarget* targets = candidates.data();
+  const size_t n = ray_dirs.size(), nc = n_candidates;
+  const b2Vec2 p1 = ray_p1;
   double best = -1.0;
-  for (size_t k = 0; k < ray_dirs.size(); ++k) {
-    if (!ray_ok[k]) continue;
-    b2RayCastInput in;
-    in.p1 = ray_p1;
-    in.p2 = ray_p2[k];
-    in.maxFraction = 1.0f;
-    bool hit = false;
-    b2Vec2 normal(0.0f, 0.0f);
+  for (size_t k = 0; k < n; ++k) {
+    if (!ok[k]) continue;
+    const b2Vec2 p2 = p2s[k];
     b2AABB ray_box;
-    ray_box.lowerBound = b2Min(in.p1, in.p2);
-    ray_box.upperBound = b2Max(in.p1, in.p2);
-    for (size_t j = 0; j < candidates.size(); ++j) {
+    ray_box.lowerBound = b2Min(p1, p2);
+    ray_box.upperBound = b2Max(p1, p2);
+    float fraction = 1.0f;
+    b2Vec2 normal(0.0f, 0.0f);
+    bool hit = false;
+    for (size_t j = 0; j < nc; ++j) {
       // A ray whose box misses the fixture's box cannot hit it.
-      if (!b2TestOverlap(ray_box, candidate_boxes[j])) continue;
-      b2Fixture* f = candidates[j];
-      const int32 children = f->GetShape()->GetChildCount();
-      for (int32 child = 0; child < children; ++child) {
-        b2RayCastOutput out;
-        if (!f->RayCast(&out, in, child)) continue;
-        hit = true;
-        in.maxFraction = out.fraction;
-        normal = out.normal;
-      }
+      if (!b2TestOverlap(ray_box, targets[j].box())) continue;
+      if (targets[j].cast(p2, fraction, fraction, normal)) hit = true;
     }
     if (!hit) continue;
     // Box2D normals are unit length; the ray meets the surface from outside.
-    const Vec2 dir = ray_world_dirs[k];
-    const double cos_inc = std::fabs(dir.x * static_cast<double>(normal.x) +
-                                     dir.y * static_cast<double>(normal.y));
+    const double cos_inc = std::fabs(dirs[k].x * static_cast<double>(normal.x) +
+                                     dirs[k].y * static_cast<double>(normal.y));
     if (cos_inc < ray_min_cos) continue;
-    const double dist = static_cast<double>(in.maxFraction) * ray_reach;
+    const double dist = static_cast<double>(fraction) * ray_reach;
     if (best < 0.0 || dist < best) best = dist;
   }
   return best;
@@ -777,7 +830,7 @@ std::vector<SonarReading> World::ping_now(const std::vector<int>& sensors) {
       const size_t i = static_cast<size_t>(idx);
       const SonarPose sp =
           sonar_world_pose(m.sc.sonar.mounts[i], px, py, th, robot_trig.c, robot_trig.s);
-      m.sonar[i] = sonar_measure(m.sc.sonar, m.nearest_ray_range(sp), m.sonar_rng[i], m.utime);
+      m.sonar[i] = sonar_measure(m.sc.sonar, m.nearest_ray_range(sp, i), m.sonar_rng[i], m.utime);
     }
   }
   std::vector<SonarReading> out;
