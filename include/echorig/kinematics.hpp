@@ -48,8 +48,11 @@ WheelSpeeds wheels_from_inputs(const ControlInputs& u, const DiffDrive& dd);
 ControlInputs inputs_from_wheels(const WheelSpeeds& w, const DiffDrive& dd);
 // v = r v1 + b v2, omega = v2 (Eqs. 1-3 in the body frame).
 Twist twist_from_inputs(const ControlInputs& u, const DiffDrive& dd);
-// v = r (phi1' + phi2') / 2, omega = r (phi2' - phi1') / 2b.
-Twist twist_from_wheels(const WheelSpeeds& w, const DiffDrive& dd);
+// v = r (phi1' + phi2') / 2, omega = r (phi2' - phi1') / 2b. Inline: the
+// world calls it every physics step.
+inline Twist twist_from_wheels(const WheelSpeeds& w, const DiffDrive& dd) {
+  return {0.5 * dd.r * (w.left + w.right), dd.r * (w.right - w.left) / dd.track};
+}
 // Inverse of twist_from_inputs.
 ControlInputs inputs_from_twist(const Twist& t, const DiffDrive& dd);
 // Eqs. (1)-(3) at heading theta (rad).

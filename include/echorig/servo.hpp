@@ -56,7 +56,16 @@ class ServoModel {
   // then step_with(state, target_speed(pulse), alpha) per step gives exactly
   // what step() gives.
   double lag_alpha(double dt) const;
-  double step_with(ServoState& state, double target, double alpha) const;
+  // Inline: the world calls it twice every physics step.
+  double step_with(ServoState& state, double target, double alpha) const {
+    if (cfg_.time_constant_s <= 0.0) {
+      state.speed_rad_s = target;
+      return state.speed_rad_s;
+    }
+    if (alpha == 0.0) return state.speed_rad_s;
+    state.speed_rad_s += (target - state.speed_rad_s) * alpha;
+    return state.speed_rad_s;
+  }
   // Pulse (us, clamped to the servo range, not rounded) for a wheel speed.
   double pulse_for_speed(double speed_rad_s) const;
   const ServoConfig& config() const { return cfg_; }

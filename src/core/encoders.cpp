@@ -6,11 +6,6 @@
 
 namespace echorig {
 
-void encoders_integrate(EncoderState& s, double left_rad_s, double right_rad_s, double dt) {
-  s.left_angle_rad += left_rad_s * dt;
-  s.right_angle_rad += right_rad_s * dt;
-}
-
 int32_t encoder_ticks(double wheel_angle_rad, int ticks_per_rev) {
   if (ticks_per_rev <= 0 || std::isnan(wheel_angle_rad)) return 0;
   const double t = std::floor(wheel_angle_rad / (2.0 * 3.14159265358979323846) *

@@ -17,10 +17,6 @@ Twist twist_from_inputs(const ControlInputs& u, const DiffDrive& dd) {
   return {dd.r * u.v1 + 0.5 * dd.track * u.v2, u.v2};
 }
 
-Twist twist_from_wheels(const WheelSpeeds& w, const DiffDrive& dd) {
-  return {0.5 * dd.r * (w.left + w.right), dd.r * (w.right - w.left) / dd.track};
-}
-
 ControlInputs inputs_from_twist(const Twist& t, const DiffDrive& dd) {
   return {(t.v - 0.5 * dd.track * t.omega) / dd.r, t.omega};
 }

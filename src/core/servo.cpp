@@ -92,16 +92,6 @@ double ServoModel::lag_alpha(double dt) const {
   return 1.0 - std::exp(-dt / cfg_.time_constant_s);
 }
 
-double ServoModel::step_with(ServoState& state, double target, double alpha) const {
-  if (cfg_.time_constant_s <= 0.0) {
-    state.speed_rad_s = target;
-    return state.speed_rad_s;
-  }
-  if (alpha == 0.0) return state.speed_rad_s;
-  state.speed_rad_s += (target - state.speed_rad_s) * alpha;
-  return state.speed_rad_s;
-}
-
 double ServoModel::step(ServoState& state, double pulse_us, double dt) const {
   return step_with(state, target_speed(pulse_us), lag_alpha(dt));
 }

@@ -158,21 +158,30 @@ struct World::Impl : public b2ContactListener {
   double y() const { return from_b2(rb.p).y; }
   double theta() const { return wrap_pi(static_cast<double>(rb.a)); }
   void push_body();
-  // cos and sin of an angle, remembered for the angle last asked for in one
-  // slot: the heading changes only while turning, so a slot per use (the
-  // heading, the pinging pose, each sensor's axis) mostly hits.
+  // cos and sin of an angle, remembered: the heading changes only while
+  // turning, and a ping asks for the robot's angle and its sensors' axes,
+  // which coincide for sensors of equal yaw (a yaw of 0 is the heading).
   struct Trig {
     double angle = 0.0, c = 1.0, s = 0.0;
     bool same(double a) const { return angle == a && std::signbit(angle) == std::signbit(a); }
-    const Trig& at(double a) {
-      if (!same(a)) *this = {a, std::cos(a), std::sin(a)};
-      return *this;
-    }
   };
-  Trig heading_memo, pose_memo;
-  std::array<Trig, kSonarCount> axis_memo{};
-  const Trig& heading_trig(double angle) { return heading_memo.at(angle); }
-  const Trig& trig(double angle) { return pose_memo.at(angle); }
+  // One slot for the step's heading, a ring for the angles of the pings
+  // (room for the robot and every sensor).
+  Trig heading_memo;
+  std::array<Trig, kSonarCount + 2> trig_memo{};
+  size_t trig_next = 0;
+  const Trig& heading_trig(double angle) {
+    if (!heading_memo.same(angle)) heading_memo = {angle, std::cos(angle), std::sin(angle)};
+    return heading_memo;
+  }
+  const Trig& trig(double angle) {
+    for (const Trig& t : trig_memo)
+      if (t.same(angle)) return t;
+    Trig& t = trig_memo[trig_next];
+    trig_next = (trig_next + 1) % trig_memo.size();
+    t = {angle, std::cos(angle), std::sin(angle)};
+    return t;
+  }
   void move(double vx, double vy, double w);
   void pull_body();
 
@@ -224,8 +233,9 @@ struct World::Impl : public b2ContactListener {
   double ray_reach = 0.0;      // m, cast length (see sonar_ray_reach_m)
   double ray_min_cos = 0.0;    // cos of max_incidence_deg
   // Per sensor: its rays' world directions for the axis angle last used
-  // (axis_memo[i].angle); valid while that angle does not change.
+  // (axis_angle[i]); valid while that angle does not change.
   std::array<std::vector<Vec2>, kSonarCount> axis_dirs{};
+  std::array<Trig, kSonarCount> axis_angle{};
   std::array<bool, kSonarCount> axis_dirs_ok{};
   // Scratch of one scan (sized once, so pings do not allocate).
   std::vector<b2Vec2> ray_p2;
@@ -267,6 +277,8 @@ struct World::Impl : public b2ContactListener {
   int64_t free_steps = 0;
   double clearance() const;
   bool try_free_flight(double vx, double vy, double w, double dt);
+  b2Rot rot{0.0f};  // b2Rot(rot_angle)
+  float rot_angle = 0.0f;
 };
 
 World::Impl::Impl(const Scenario& s)
@@ -469,7 +481,12 @@ bool World::Impl::try_free_flight(double vx, double vy, double w, double dt) {
     float a = rb.a;
     c += h * b2Vec2(static_cast<float>(vx), static_cast<float>(vy));
     a += h * static_cast<float>(w);
-    const b2Rot q(a);
+    // b2Rot(a) as Box2D computes it, again only when the angle changed.
+    if (!(a == rot_angle && std::signbit(a) == std::signbit(rot_angle))) {
+      rot = b2Rot(a);
+      rot_angle = a;
+    }
+    const b2Rot q = rot;
     rb.p = c - b2Mul(q, rb.lc);
     rb.a = a;
     rb.c = b2Mul(b2Transform(rb.p, q), rb.lc);
@@ -555,7 +572,7 @@ void World::Impl::ping_group_echo(size_t g) {
     group_index.push_back(static_cast<size_t>(idx));
     const SonarPose sp = sonar_world_pose(sc.sonar.mounts[group_index.back()], px, py, th,
                                           robot_trig.c, robot_trig.s);
-    const Trig& t = axis_memo[group_index.back()].at(sp.angle);
+    const Trig& t = trig(sp.angle);
     group_poses.push_back({sp.origin, {t.c, t.s}});
   }
   if (echo_meet.size() != sc.sonar.groups.size()) echo_meet.resize(sc.sonar.groups.size());
@@ -580,7 +597,7 @@ void World::Impl::ping_list_echo(const std::vector<int>& sensors) {
     index.push_back(static_cast<size_t>(idx));
     const SonarPose sp =
         sonar_world_pose(sc.sonar.mounts[index.back()], px, py, th, robot_trig.c, robot_trig.s);
-    const Trig& t = axis_memo[index.back()].at(sp.angle);
+    const Trig& t = trig(sp.angle);
     poses.push_back({sp.origin, {t.c, t.s}});
   }
   const std::vector<char> meet = echo->beams_meet(poses);
@@ -598,8 +615,9 @@ bool World::Impl::cone_rays(const SonarPose& sp, size_t sensor) {
   const size_t n = ray_dirs.size();
   Vec2* dirs = axis_dirs[sensor].data();
   // The sensor's rays turn only with its axis: rotate them when it moved.
-  if (!axis_dirs_ok[sensor] || !axis_memo[sensor].same(sp.angle)) {
-    const Trig& t = axis_memo[sensor].at(sp.angle);
+  if (!axis_dirs_ok[sensor] || !axis_angle[sensor].same(sp.angle)) {
+    const Trig& t = trig(sp.angle);
+    axis_angle[sensor] = t;
     const double c = t.c, s = t.s;
     for (size_t k = 0; k < n; ++k) {
       const Vec2 d = ray_dirs[k];
