@@ -7,6 +7,7 @@
 // beyond the returned containers.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -25,9 +26,33 @@ inline double norm(Vec2 a) { return std::sqrt(dot(a, a)); }
 
 // Distance (m) from p to the closed segment [a, b] (a == b allowed).
 double distance_point_segment(Vec2 p, Vec2 a, Vec2 b);
+namespace geometry_detail {
+// Sign of the orientation of (a, b, c): +1 CCW, -1 CW, 0 collinear.
+inline int orient(Vec2 a, Vec2 b, Vec2 c) {
+  const double v = cross(b - a, c - a);
+  return (v > 0.0) - (v < 0.0);
+}
+// c lies in the bounding box of [a, b] (used only when collinear).
+inline bool on_box(Vec2 a, Vec2 b, Vec2 c) {
+  return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) &&
+         std::min(a.y, b.y) <= c.y && c.y <= std::max(a.y, b.y);
+}
+}  // namespace geometry_detail
 // True if the closed segments [a, b] and [c, d] share at least one point
-// (touching and collinear overlap count).
-bool segments_intersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+// (touching and collinear overlap count). Inline: the echo model's
+// visibility test calls it for every surface on every path.
+inline bool segments_intersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  using geometry_detail::on_box;
+  using geometry_detail::orient;
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d);
+  const int o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 != o2 && o3 != o4 && o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0) return true;
+  if (o1 == 0 && on_box(a, b, c)) return true;
+  if (o2 == 0 && on_box(a, b, d)) return true;
+  if (o3 == 0 && on_box(c, d, a)) return true;
+  if (o4 == 0 && on_box(c, d, b)) return true;
+  return o1 * o2 < 0 && o3 * o4 < 0;
+}
 // Shortest distance (m) between two closed segments; 0 if they intersect.
 double distance_segment_segment(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 

@@ -7,16 +7,8 @@
 namespace echorig {
 
 namespace {
-// Sign of the orientation of (a, b, c): +1 CCW, -1 CW, 0 collinear.
-int orient(Vec2 a, Vec2 b, Vec2 c) {
-  const double v = cross(b - a, c - a);
-  return (v > 0.0) - (v < 0.0);
-}
-// c lies in the bounding box of [a, b] (used only when collinear).
-bool on_box(Vec2 a, Vec2 b, Vec2 c) {
-  return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) &&
-         std::min(a.y, b.y) <= c.y && c.y <= std::max(a.y, b.y);
-}
+using geometry_detail::on_box;
+using geometry_detail::orient;
 bool finite(Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 bool same(Vec2 a, Vec2 b) { return a.x == b.x && a.y == b.y; }
 
@@ -68,17 +60,6 @@ bool on_segment(Vec2 p, Vec2 a, Vec2 b) { return orient(a, b, p) == 0 && on_box(
 
 double distance_point_segment(Vec2 p, Vec2 a, Vec2 b) {
   return std::sqrt(dist2_point_segment(p, a, b));
-}
-
-bool segments_intersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  const int o1 = orient(a, b, c), o2 = orient(a, b, d);
-  const int o3 = orient(c, d, a), o4 = orient(c, d, b);
-  if (o1 != o2 && o3 != o4 && o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0) return true;
-  if (o1 == 0 && on_box(a, b, c)) return true;
-  if (o2 == 0 && on_box(a, b, d)) return true;
-  if (o3 == 0 && on_box(c, d, a)) return true;
-  if (o4 == 0 && on_box(c, d, b)) return true;
-  return o1 * o2 < 0 && o3 * o4 < 0;
 }
 
 double distance_segment_segment(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
