@@ -150,6 +150,9 @@ struct World::Impl : public b2ContactListener {
   void ping_group(size_t g);
   bool cone_rays(const SonarPose& sp, size_t sensor);
   double nearest_ray_range(const SonarPose& sp, size_t sensor);
+  double one_target_range(const SonarPose& sp, size_t sensor);
+  const Vec2* turned_rays(size_t sensor, double angle);
+  bool ends_finite(Vec2 origin) const;
   void update_compass();
   void emit(SimEventType type, std::string detail);
   std::string body_name(uintptr_t tag) const;
@@ -610,26 +613,35 @@ void World::Impl::ping_list_echo(const std::vector<int>& sensors) {
 // The rays of one scan in Box2D units, with the box that holds them all.
 // Box2D asserts on a zero-length (or non-finite) ray: a sensor whose range is
 // below float resolution, or a pose far outside the world, casts nothing.
-bool World::Impl::cone_rays(const SonarPose& sp, size_t sensor) {
-  if (!finite_point(sp.origin)) return false;
-  const size_t n = ray_dirs.size();
+const Vec2* World::Impl::turned_rays(size_t sensor, double angle) {
   Vec2* dirs = axis_dirs[sensor].data();
   // The sensor's rays turn only with its axis: rotate them when it moved.
-  if (!axis_dirs_ok[sensor] || !axis_angle[sensor].same(sp.angle)) {
-    const Trig& t = trig(sp.angle);
+  if (!axis_dirs_ok[sensor] || !axis_angle[sensor].same(angle)) {
+    const Trig& t = trig(angle);
     axis_angle[sensor] = t;
     const double c = t.c, s = t.s;
-    for (size_t k = 0; k < n; ++k) {
+    for (size_t k = 0; k < ray_dirs.size(); ++k) {
       const Vec2 d = ray_dirs[k];
       dirs[k] = {c * d.x - s * d.y, s * d.x + c * d.y};
     }
     axis_dirs_ok[sensor] = true;
   }
+  return dirs;
+}
+
+// Directions are at most sqrt(2) long: from well inside the finite range
+// every end point is finite and in range too.
+bool World::Impl::ends_finite(Vec2 origin) const {
+  return std::fabs(origin.x) < 1e5 && std::fabs(origin.y) < 1e5 && std::fabs(ray_reach) < 1e5;
+}
+
+bool World::Impl::cone_rays(const SonarPose& sp, size_t sensor) {
+  if (!finite_point(sp.origin)) return false;
+  const size_t n = ray_dirs.size();
+  const Vec2* dirs = turned_rays(sensor, sp.angle);
   const b2Vec2 p1 = to_b2(sp.origin);
   const double ox = sp.origin.x, oy = sp.origin.y, reach = ray_reach;
-  // Directions are at most sqrt(2) long: from well inside the finite range
-  // every end point is finite and in range too.
-  const bool inside = std::fabs(ox) < 1e5 && std::fabs(oy) < 1e5 && std::fabs(reach) < 1e5;
+  const bool inside = ends_finite(sp.origin);
   b2Vec2 lo = p1, hi = p1;
   b2Vec2* p2s = ray_p2.data();
   char* ok = ray_ok.data();
@@ -688,6 +700,7 @@ void World::Impl::find_candidates() {
 // fraction does not depend on the clip fraction it is tested with, and the
 // candidates come in the broad phase's order, so ties resolve as there.
 double World::Impl::nearest_ray_range(const SonarPose& sp, size_t sensor) {
+  if (statics.size() == 1) return one_target_range(sp, sensor);
   if (!cone_rays(sp, sensor)) return -1.0;
   find_candidates();
   if (n_candidates == 0) return -1.0;
@@ -714,6 +727,49 @@ double World::Impl::nearest_ray_range(const SonarPose& sp, size_t sensor) {
     }
     if (!hit) continue;
     // Box2D normals are unit length; the ray meets the surface from outside.
+    const double cos_inc = std::fabs(dirs[k].x * static_cast<double>(normal.x) +
+                                     dirs[k].y * static_cast<double>(normal.y));
+    if (cos_inc < ray_min_cos) continue;
+    const double dist = static_cast<double>(fraction) * ray_reach;
+    if (best < 0.0 || dist < best) best = dist;
+  }
+  return best;
+}
+
+// nearest_ray_range for a world of one static fixture, in one pass over the
+// rays: with a single candidate there is no order to keep, and a ray whose
+// box misses the fixture's is skipped as there (each ray's box lies inside
+// the cone's), so neither the cone's box nor the broad phase is needed.
+double World::Impl::one_target_range(const SonarPose& sp, size_t sensor) {
+  if (!finite_point(sp.origin)) return -1.0;
+  const Vec2* dirs = turned_rays(sensor, sp.angle);
+  const b2Vec2 p1 = to_b2(sp.origin);
+  const double ox = sp.origin.x, oy = sp.origin.y, reach = ray_reach;
+  const bool inside = ends_finite(sp.origin);
+  // From there a ray of 1 m or more cannot round to zero length in floats
+  // (a float's spacing is below 0.07 units there, each ray spans 7 or more
+  // in one coordinate).
+  const bool long_rays = inside && ray_reach >= 1.0;
+  const detail::RayTarget& target = statics[0].ray;
+  if (candidates.empty()) candidates.resize(1);
+  detail::ScanTarget& scan = candidates[0];
+  bool started = false;
+  double best = -1.0;
+  for (size_t k = 0; k < ray_dirs.size(); ++k) {
+    const Vec2 end{ox + reach * dirs[k].x, oy + reach * dirs[k].y};
+    const b2Vec2 p2 = to_b2(end);
+    if (!long_rays &&
+        (!(inside || finite_point(end)) || !((p2 - p1).LengthSquared() > 0.0f)))
+      continue;
+    b2AABB ray_box;
+    ray_box.lowerBound = b2Min(p1, p2);
+    ray_box.upperBound = b2Max(p1, p2);
+    if (!b2TestOverlap(ray_box, target.box)) continue;
+    if (!started) scan.start(target, p1);
+    started = true;
+    float fraction = 1.0f;
+    b2Vec2 normal(0.0f, 0.0f);
+    if (!scan.cast(p2, fraction, fraction, normal)) continue;
     const double cos_inc = std::fabs(dirs[k].x * static_cast<double>(normal.x) +
                                      dirs[k].y * static_cast<double>(normal.y));
     if (cos_inc < ray_min_cos) continue;
