@@ -11,6 +11,10 @@
 //                       every 0.1 s, until the target is reached (82.6 s),
 //                       the same loop as bench_run's BM_InProcess; /0 with
 //                       the ray sonar model, /1 with the echo model.
+//   BM_Paired           one Enki run, one rays run, one echo run in turn per
+//                       iteration; rays_x_enki / echo_x_enki are the CPU-time
+//                       real-time-factor ratios, steadier under a drifting
+//                       machine than the separate benchmarks'.
 // Both report "real_time_factor" (simulated s per wall s) and
 // "cpu_time_factor" (simulated s per CPU s of this thread: on a shared
 // machine the wall clock also counts time spent waiting for a core); the
@@ -156,6 +160,27 @@ void BM_EchorigInProcess(benchmark::State& st) {
 }
 BENCHMARK(BM_EchorigInProcess)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
+// The three runs in turn, each iteration one of each: the machine's speed
+// drifts within seconds, and alternating puts every drift on all three
+// alike, so these ratios hold still where the separate benchmarks' do not.
+double g_paired[2] = {0.0, 0.0};
+void BM_Paired(benchmark::State& st) {
+  const echorig::Scenario sc[2] = {paper_scenario(0), paper_scenario(1)};
+  double sim[3] = {0.0, 0.0, 0.0}, cpu[3] = {0.0, 0.0, 0.0};
+  for (auto _ : st) {
+    for (int part = 0; part < 3; ++part) {
+      const double c0 = thread_cpu_s();
+      sim[part] += part == 0 ? enki_run_once() : echorig_run_once(sc[part - 1]);
+      cpu[part] += thread_cpu_s() - c0;
+    }
+  }
+  const double enki = sim[0] / cpu[0];
+  for (int m = 0; m < 2; ++m) g_paired[m] = (sim[m + 1] / cpu[m + 1]) / enki;
+  st.counters["rays_x_enki"] = g_paired[0];
+  st.counters["echo_x_enki"] = g_paired[1];
+}
+BENCHMARK(BM_Paired)->Unit(benchmark::kMillisecond)->MinTime(4.0)->UseRealTime();
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -184,5 +209,8 @@ int main(int argc, char** argv) {
                   names[m], g_echorig[m].cpu / g_enki.cpu, g_echorig[m].cpu, g_enki.cpu,
                   g_echorig[m].wall / g_enki.wall, g_echorig[m].wall, g_enki.wall);
   }
+  if (g_paired[0] > 0.0)
+    std::printf("paired (runs in turn, CPU time): rays %.2f x Enki, echo %.2f x Enki\n",
+                g_paired[0], g_paired[1]);
   return 0;
 }
