@@ -97,7 +97,8 @@ if(TARGET echorig_core AND TARGET echorig::avr AND TARGET echorig::hil_protocol
   target_link_libraries(echorig_control_avr_core PUBLIC echorig::control_config echorig::core
     echorig::avr echorig::hil_protocol PRIVATE echorig::warnings)
   add_executable(control_cycles EXCLUDE_FROM_ALL control_cycles.cpp closed_loop.cpp)
-  target_link_libraries(control_cycles PRIVATE echorig_control_avr_core echorig::warnings)
+  target_link_libraries(control_cycles PRIVATE echorig_control_avr_core echorig::scenario
+                        echorig::warnings)
   add_dependencies(control_cycles echorig_control_wfcore_fw)
   echorig_add_gtest(test_control_avr
     SOURCES test_control_avr.cpp closed_loop.cpp scene_gen.cpp

@@ -3,18 +3,23 @@
 // host core drives the World while the MCU steps the same inputs; prints
 // min / median / max cycles overall and per step, and host == AVR mismatches.
 //   control_cycles ELF [--per-tick] [--profile | --profile-tick N] [SCENARIO...]
-// (default: paper paper-point); --profile writes control_cycles.profile
-// (cycles per instruction address; --profile-tick: of that tick only);
-// --per-tick lists every tick's step and cycles.
+// SCENARIO: a name of closed_loop.hpp, or a scenario file (FILE.yaml), either
+// optionally with :area, :point or :line to set the goal (point: run until
+// the core stops, the target radius the goal tolerance). Default: paper
+// paper-point paper-line. --profile writes control_cycles.profile (cycles
+// per instruction address; --profile-tick: of that tick only); --per-tick
+// lists every tick's step and cycles.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "avr_core.hpp"
 #include "closed_loop.hpp"
+#include "echorig/scenario_io.hpp"
 
 using namespace echorig;
 using namespace echorig::testing;
@@ -25,6 +30,30 @@ void print_stats(const char* what, std::vector<uint32_t> v) {
   std::sort(v.begin(), v.end());
   std::printf("  %-10s n %5zu  min %5u  median %5u  max %5u\n", what, v.size(), v.front(),
               v[v.size() / 2], v.back());
+}
+
+// "name[:goal]" or "file.yaml[:goal]" (see the header comment).
+Scenario scenario_of(const std::string& spec) {
+  std::string base = spec, goal;
+  const size_t c = spec.rfind(':');
+  if (c != std::string::npos) {
+    base = spec.substr(0, c);
+    goal = spec.substr(c + 1);
+  }
+  const bool file = base.size() > 5 && base.compare(base.size() - 5, 5, ".yaml") == 0;
+  Scenario sc = file ? load_scenario_file(base) : named_scenario(base);
+  if (goal == "area") {
+    sc.controller.goal = Goal::Area;
+  } else if (goal == "line") {
+    sc.controller.goal = Goal::Line;
+  } else if (goal == "point") {
+    sc.controller.goal = Goal::Point;
+    sc.target.radius = sc.controller.goal_tolerance;
+    sc.sim.stop_at_target = false;
+  } else if (!goal.empty()) {
+    throw std::invalid_argument("unknown goal '" + goal + "' (area, point, line)");
+  }
+  return sc;
 }
 }  // namespace
 
@@ -49,7 +78,7 @@ int main(int argc, char** argv) {
       names.push_back(argv[i]);
   }
   std::map<uint32_t, uint64_t> pcs;
-  if (names.empty()) names = {"paper", "paper-point"};
+  if (names.empty()) names = {"paper", "paper-point", "paper-line"};
   int rc = 0;
   for (const auto& n : names) {
     std::string err;
@@ -59,7 +88,14 @@ int main(int argc, char** argv) {
       return 1;
     }
     if (profile) mcu->set_profile(&pcs, profile_tick);
-    const AvrLoopResult r = run_with_avr(named_scenario(n), *mcu);
+    Scenario sc;
+    try {
+      sc = scenario_of(n);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "control_cycles: %s: %s\n", n.c_str(), e.what());
+      return 2;
+    }
+    const AvrLoopResult r = run_with_avr(sc, *mcu);
     if (!r.error.empty()) {
       std::fprintf(stderr, "control_cycles: %s: %s\n", n.c_str(), r.error.c_str());
       rc = 1;
