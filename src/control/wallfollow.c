@@ -320,71 +320,68 @@ static uint16_t wf_bearing(int16_t dx, int16_t dy) {
 
 /* ------------------------------------------------------------ defaults */
 
-/* The inverse of the default Parallax-style servo curves of src/core
- * (default_left/right_servo_curve) as to_core_params() builds it: 15 knots
- * reduced to WF_CURVE_MAX by dropping the ones whose loss costs least.
- * tests/control checks that the two stay equal. Built by code from the
- * curve's forward half, not kept as a table (avr-gcc would copy a const
- * table to RAM): speed w at 1500 + off us for the left servo, -w at
- * 1500 - off, except that the dropped knot -1.0 rad/s has no mirror; the
- * right servo is mounted mirrored (the same speeds at 3000 - pulse). */
-static void wf_default_curves(wf_params_t *p) {
-  static const uint8_t off[6] = {10, 20, 50, 100, 150, 200};
-  static const int16_t spd[6] = {600, 1000, 2500, 4400, 4950, 5030};
-  uint8_t i, j;
-  int16_t *w = p->left.wheel_mrad_s;
-  uint16_t *u = p->left.pulse_us;
-  for (i = 0; i < 6; ++i) { /* knots 6..11: forward */
-    w[6 + i] = spd[i];
-    u[6 + i] = (uint16_t)(1500u + off[i]);
-  }
-  w[5] = 0;
-  u[5] = 1500;
-  for (i = 0, j = 5; i < 6; ++i) { /* knots 4..0: backward, without -1.0 */
-    if (i == 1) continue;
-    --j;
-    w[j] = (int16_t)-spd[i];
-    u[j] = (uint16_t)(1500u - off[i]);
-  }
-  for (i = 0; i < WF_CURVE_MAX; ++i) {
-    p->right.wheel_mrad_s[i] = w[i];
-    p->right.pulse_us[i] = (uint16_t)(3000u - u[i]);
-  }
-  p->left.n = WF_CURVE_MAX;
-  p->right.n = WF_CURVE_MAX;
-}
+/* The defaults as one image in program memory, copied byte by byte: on the
+ * ATmega162 a table costs its own size in flash (a const table without
+ * PROGMEM would be copied to RAM at start-up), field-by-field stores cost
+ * several times that. */
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#define WF_FLASH PROGMEM
+#define WF_FLASH_BYTE(a) pgm_read_byte(a)
+#else
+#define WF_FLASH
+#define WF_FLASH_BYTE(a) (*(a))
+#endif
+
+/* The servo curves are the inverse of the default Parallax-style curves of
+ * src/core (default_left/right_servo_curve) as to_core_params() builds it:
+ * 15 knots reduced to WF_CURVE_MAX by dropping the ones whose loss costs
+ * least (-1.0 rad/s has no mirror); tests/control checks that the two stay
+ * equal. The right servo is mounted mirrored: the same speeds at
+ * 3000 - pulse. */
+#define WF_DEFAULT_SPEEDS {-5030, -4950, -4400, -2500, -600, 0, 600, 1000, 2500, 4400, 4950, 5030}
+static const wf_params_t wf_defaults WF_FLASH = {
+    0,             /* target_az_ddeg */
+    WF_SIDE_RIGHT, /* wall_side */
+    60,            /* echo_us_per_cm */
+    250,           /* safe_D_mm */
+    100,           /* d_mm */
+    32768L, 6554L, /* kp1 0.5, kd1 0.1 */
+    13107L, 2621L, /* kp2 0.2, kd2 0.04 */
+    1000,          /* step1_v1 */
+    600, 200,      /* step2_v1, step2_v2 */
+    1500,          /* step3_v1 */
+    250,           /* v2_limit */
+    20,            /* leave_window_ddeg */
+    33000u,        /* wheel_radius_um */
+    52850u,        /* half_track_um */
+    {WF_DEFAULT_SPEEDS,
+     {1300, 1350, 1400, 1450, 1490, 1500, 1510, 1520, 1550, 1600, 1650, 1700},
+     WF_CURVE_MAX},
+    {WF_DEFAULT_SPEEDS,
+     {1700, 1650, 1600, 1550, 1510, 1500, 1490, 1480, 1450, 1400, 1350, 1300},
+     WF_CURVE_MAX},
+    WF_DEFAULT_GATE_MM,
+    WF_DEFAULT_ALIGN_FALLBACK_DDEG,
+    WF_DEFAULT_BLIND_V2,
+    WF_DEFAULT_FRONT_GUARD_MM,
+    WF_DEFAULT_MAX_HITS,
+    WF_GOAL_AREA,
+    0, 2800, /* target_x, target_y: the paper scenario's target, from its start */
+    50,      /* tolerance_mm */
+    3318u,   /* half_tick_q10: pi * 33 mm / 32 ticks, * 1024 */
+    400      /* turn_v2 */
+};
+
+/* wf_params_default counts the bytes in 8 bits */
+typedef char wf_params_fit[sizeof(wf_params_t) < 256u ? 1 : -1];
 
 void wf_params_default(wf_params_t *p) {
+  const uint8_t *src = (const uint8_t *)&wf_defaults;
+  uint8_t *dst = (uint8_t *)p;
+  uint8_t i;
   if (!p) return;
-  p->target_az_ddeg = 0;
-  p->wall_side = WF_SIDE_RIGHT;
-  p->echo_us_per_cm = 60;
-  p->safe_D_mm = 250;
-  p->d_mm = 100;
-  p->kp1_q16 = 32768L; /* 0.5 */
-  p->kd1_q16 = 6554L;  /* 0.1 */
-  p->kp2_q16 = 13107L; /* 0.2 */
-  p->kd2_q16 = 2621L;  /* 0.04 */
-  p->step1_v1_mrad_s = 1000;
-  p->step2_v1_mrad_s = 600;
-  p->step2_v2_mrad_s = 200;
-  p->step3_v1_mrad_s = 1500;
-  p->v2_limit_mrad_s = 250;
-  p->leave_window_ddeg = 20;
-  p->wheel_radius_um = 33000u;
-  p->half_track_um = 52850u;
-  wf_default_curves(p);
-  p->gate_mm = WF_DEFAULT_GATE_MM;
-  p->align_fallback_ddeg = WF_DEFAULT_ALIGN_FALLBACK_DDEG;
-  p->blind_v2_mrad_s = WF_DEFAULT_BLIND_V2;
-  p->front_guard_mm = WF_DEFAULT_FRONT_GUARD_MM;
-  p->max_hits = WF_DEFAULT_MAX_HITS;
-  p->goal = WF_GOAL_AREA;
-  p->target_x_mm = 0;
-  p->target_y_mm = 2800; /* the paper scenario's target, from its start */
-  p->tolerance_mm = 50;
-  p->half_tick_q10 = 3318u; /* pi * 33 mm / 32 ticks, * 1024 */
-  p->turn_v2_mrad_s = 400;
+  for (i = 0; i < sizeof *p; ++i) dst[i] = WF_FLASH_BYTE(src + i);
 }
 
 /* ------------------------------------------------------------ checks */
@@ -536,7 +533,6 @@ static uint32_t wf_wheel_term(const wf_state_t *s, const wf_params_t *p, uint16_
   }
   return q;
 }
-
 
 /* (v1, v2) -> wheel speeds (Eqs. 4, 5) -> pulses. v2 yaw rate (positive =
  * counter-clockwise = left turn), mrad/s. Obstacle on the right (the paper):
