@@ -662,8 +662,10 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
  * Saturated to 16 bits (then every valid echo is below it). */
 WF_NOINLINE
 static uint16_t wf_echo_for(uint32_t mm, uint16_t c) {
-  uint32_t n = (mm * c - (c >> 1) + 9u) / 10u;
-  return (uint16_t)(n > 0xFFFFu ? 0xFFFFu : n);
+  uint32_t n = mm * c - (c >> 1) + 9u;
+  /* n / 10 > 0xFFFF <=> n >= 655360; below it the quotient fits 16 bits,
+   * wf_udiv's short path (the firmware runs wf_init at boot) */
+  return n >= 655360UL ? 0xFFFFu : (uint16_t)wf_udiv(n, 10u);
 }
 
 /* What wf_step reads instead of dividing by a parameter (valid p). */
@@ -674,7 +676,7 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   /* range <= gate <=> range < gate + 1 */
   s->echo_gate_us = p->gate_mm ? (uint16_t)(wf_echo_for(p->gate_mm + 1u, c) - 1u) : 0xFFFFu;
   s->echo_guard_us = p->front_guard_mm ? wf_echo_for(p->front_guard_mm, c) : 0u;
-  s->mm_recip = c >= 11u ? (uint16_t)(655360UL / c) : 0u;
+  s->mm_recip = c >= 11u ? (uint16_t)wf_udiv(655360UL, c) : 0u; /* < 2^16 */
   s->leave_az_ddeg =
       wf_angle_add(p->target_az_ddeg, p->wall_side == WF_SIDE_RIGHT ? 900 : -900);
   /* the pose goals' target: the point, or the line goal's point far along
@@ -688,7 +690,7 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
     s->target_x_mm = (int16_t)(((int32_t)e * WF_LINE_FAR_MM) / 16384);
     s->target_y_mm = (int16_t)(((int32_t)n * WF_LINE_FAR_MM) / 16384);
   }
-  k = ((uint32_t)p->half_track_um << 13) / p->wheel_radius_um; /* 4096 * 2b / r */
+  k = wf_udiv((uint32_t)p->half_track_um << 13, p->wheel_radius_um); /* 4096 * 2b / r */
   s->k2br_q12 = k < 26000u ? (uint16_t)k : 0u; /* then the quotient < 2^16 */
 }
 
