@@ -10,6 +10,13 @@ echorig_add_gtest(test_control_config
   LIBS echorig::control_config
   LABELS unit)
 
+# The core's arithmetic helpers (wallfollow.c included by arith_shim.c)
+# against the arithmetic they replaced.
+echorig_add_gtest(test_control_arith
+  SOURCES test_wallfollow_arith.cpp arith_shim.c
+  LIBS echorig::control
+  LABELS unit)
+
 # The very same core must compile for the ATmega162 (configure-time check).
 find_program(ECHORIG_AVR_GCC avr-gcc)
 if(ECHORIG_AVR_GCC)

@@ -9,7 +9,9 @@
 //      PA0 high while wf_step runs, cycle-stamped edges), for the area goal
 //      (the recorded run's frames) and the point goal (the same scenario
 //      with goal = point, in-process closed loop: World + host core, each
-//      tick's input also stepped on the MCU); flash / RAM use.
+//      tick's input also stepped on the MCU), and per goal mode (area,
+//      point, line) and step on the paper and two-obstacle scenarios;
+//      flash / RAM use.
 //  (b) round trip SONAR published -> WHEEL_CMD received (LCM side) through
 //      echorig-hil + echorig-avr at --speed 1 (real time: the UART bytes
 //      take their 115200-baud wire time) and in lockstep pacing, versus the
@@ -427,27 +429,48 @@ SpeedRun run_replay_rtt(const Recording& rec, const std::string& speed, size_t t
 
 }  // namespace
 
-/// wf_step alone with the point goal: the paper scenario with goal = point
-/// (the target radius the goal tolerance, run until the core stops, as the
-/// control tests' "paper-point"), World + host core in process, each tick's
-/// input also stepped on wfstep.elf. error empty on success.
-echorig::testing::AvrLoopResult point_goal_cycles(std::string* error) {
+/// wf_step alone in one goal mode: `file` (in the scenarios directory) with
+/// goal = area, point (the target radius the goal tolerance, run until the
+/// core stops, as the control tests' "paper-point") or line; World + host
+/// core in process, each tick's input also stepped on wfstep.elf.
+/// error empty on success.
+struct ModeRun {
+  std::string scenario, goal;
   echorig::testing::AvrLoopResult r;
+};
+ModeRun mode_cycles(const std::string& file, const std::string& goal, std::string* error) {
+  ModeRun m{file, goal, {}};
   echorig::Scenario sc;
   try {
-    sc = echorig::load_scenario_file(kScenario);
+    sc = echorig::load_scenario_file(std::string(ECHORIG_SCENARIO_DIR) + "/" + file);
   } catch (const std::exception& e) {
     *error = e.what();
-    return r;
+    return m;
   }
-  sc.controller.goal = echorig::Goal::Point;
-  sc.target.radius = sc.controller.goal_tolerance;
-  sc.sim.stop_at_target = false;
+  if (goal == "point") {
+    sc.controller.goal = echorig::Goal::Point;
+    sc.target.radius = sc.controller.goal_tolerance;
+    sc.sim.stop_at_target = false;
+  } else if (goal == "line") {
+    sc.controller.goal = echorig::Goal::Line;
+  } else {
+    sc.controller.goal = echorig::Goal::Area;
+  }
   auto mcu = echorig::testing::AvrCore::load(kWfElf, error);
-  if (!mcu) return r;
-  r = echorig::testing::run_with_avr(sc, *mcu);
-  if (!r.error.empty()) *error = r.error;
-  return r;
+  if (!mcu) return m;
+  m.r = echorig::testing::run_with_avr(sc, *mcu);
+  if (!m.r.error.empty()) *error = m.r.error;
+  return m;
+}
+
+/// "median / max" of the ticks that started in `step` (-1: all ticks).
+std::string med_max(const echorig::testing::AvrLoopResult& r, int step) {
+  std::vector<double> v;
+  for (size_t i = 0; i < r.cycles.size(); ++i)
+    if (step < 0 || r.step[i] == step) v.push_back(r.cycles[i]);
+  if (v.empty()) return "-";
+  const Stats s = stats(v);
+  return fmt("%.0f / %.0f", s.median, s.max);
 }
 
 int main(int argc, char** argv) {
@@ -615,12 +638,27 @@ int main(int argc, char** argv) {
     }
   }
 
-  // ---- 3b. wf_step alone, point goal
-  std::string point_err;
-  const echorig::testing::AvrLoopResult pt = point_goal_cycles(&point_err);
-  if (!point_err.empty()) {
-    std::fprintf(stderr, "bench_hil_loop: point goal: %s\n", point_err.c_str());
-    return 1;
+  // ---- 3b. wf_step alone, every goal mode, on the paper run and on one
+  // with two obstacles (Steps 1-4 twice, the point approach after each)
+  std::vector<ModeRun> modes;
+  for (const char* file : {"paper-hexagon.yaml", "two-obstacles.yaml"}) {
+    for (const char* goal : {"area", "point", "line"}) {
+      std::string mode_err;
+      modes.push_back(mode_cycles(file, goal, &mode_err));
+      if (!mode_err.empty()) {
+        std::fprintf(stderr, "bench_hil_loop: %s, %s goal: %s\n", file, goal, mode_err.c_str());
+        return 1;
+      }
+    }
+  }
+  const echorig::testing::AvrLoopResult& pt = modes[1].r;  // paper, point goal
+  const echorig::testing::AvrLoopResult& ln = modes[2].r;  // paper, line goal
+  double modes_max = 0;
+  int64_t modes_ticks = 0, modes_mismatches = 0;
+  for (const auto& m : modes) {
+    for (uint32_t c : m.r.cycles) modes_max = std::max(modes_max, static_cast<double>(c));
+    modes_ticks += m.r.ticks;
+    modes_mismatches += m.r.mismatches;
   }
 
   // ---- 4. round trips (replay of the recorded stream)
@@ -641,7 +679,8 @@ int main(int argc, char** argv) {
 
   // ---------------------------------------------------------------- report
   const Stats fw = stats(fw_tick_cycles), wf = stats(wf_cycles),
-              wfp = stats(std::vector<double>(pt.cycles.begin(), pt.cycles.end()));
+              wfp = stats(std::vector<double>(pt.cycles.begin(), pt.cycles.end())),
+              wfl = stats(std::vector<double>(ln.cycles.begin(), ln.cycles.end()));
   const double us_per_cycle = 1e6 / f_cpu;
   const double wire_sensor_us = HIL_WIRE_LEN(26) * kBitsPerByte / kBaud * 1e6;
   const double wire_cmd_us = HIL_WIRE_LEN(17) * kBitsPerByte / kBaud * 1e6;
@@ -654,6 +693,8 @@ int main(int argc, char** argv) {
   std::printf("wf_step cycles: min %.0f median %.0f max %.0f\n", wf.min, wf.median, wf.max);
   std::printf("wf_step cycles (point goal): min %.0f median %.0f max %.0f\n", wfp.min, wfp.median,
               wfp.max);
+  std::printf("wf_step cycles (line goal): min %.0f median %.0f max %.0f\n", wfl.min, wfl.median,
+              wfl.max);
   say("## bench_hil_loop results");
   say("");
   say(fmt("F_CPU %.4f MHz (from echorig-avr's report); paper scenario, %zu recorded ticks.",
@@ -675,17 +716,31 @@ int main(int argc, char** argv) {
   say(fmt("| wf_step alone, point goal (same scenario, goal = point, in-process closed loop) | %zu "
           "| %.0f | %.0f | %.0f | %.1f us |",
           wfp.n, wfp.min, wfp.median, wfp.max, wfp.median * us_per_cycle));
+  say(fmt("| wf_step alone, line goal (same scenario, goal = line, in-process closed loop) | %zu "
+          "| %.0f | %.0f | %.0f | %.1f us |",
+          wfl.n, wfl.min, wfl.median, wfl.max, wfl.median * us_per_cycle));
+  say("");
+  say("wf_step alone per goal mode and step (wfstep.elf, in-process closed loop; median / max "
+      "cycles of the ticks that began in that step):");
+  say("");
+  say("| scenario | goal | ticks | all | Step 1 | Step 2 | Step 3 | Step 4 |");
+  say("|---|---|---|---|---|---|---|---|");
+  for (const auto& m : modes)
+    say(fmt("| %s | %s | %lld | %s | %s | %s | %s | %s |", m.scenario.c_str(), m.goal.c_str(),
+            static_cast<long long>(m.r.ticks), med_max(m.r, -1).c_str(), med_max(m.r, 1).c_str(),
+            med_max(m.r, 2).c_str(), med_max(m.r, 3).c_str(), med_max(m.r, 4).c_str()));
   say("");
   say(fmt("Target <= 2000 cycles per step (125 us at 16 MHz; 135.6 us at 14.7456 MHz): wf_step "
-          "alone max %.0f cycles -> %s, point goal max %.0f -> %s; whole firmware tick max %.0f "
-          "cycles -> %s.",
+          "alone max %.0f cycles -> %s, point goal max %.0f -> %s, line goal max %.0f -> %s, "
+          "every mode and scenario above max %.0f -> %s; whole firmware tick max %.0f cycles -> %s.",
           wf.max, wf.max <= 2000 ? "MET" : "NOT MET", wfp.max, wfp.max <= 2000 ? "MET" : "NOT MET",
-          fw.max, fw.max <= 2000 ? "MET" : "NOT MET"));
+          wfl.max, wfl.max <= 2000 ? "MET" : "NOT MET", modes_max,
+          modes_max <= 2000 ? "MET" : "NOT MET", fw.max, fw.max <= 2000 ? "MET" : "NOT MET"));
   say(fmt("Check: in-process firmware COMMANDs equal to the lockstep run's %zu/%zu; wf_step on "
-          "the AVR (wfstep.elf) equal to the firmware's COMMANDs %zu/%zu; point goal: host core "
-          "== AVR in %lld/%lld ticks.",
-          fw_same, fw_cmp, wf_same, wf_cmp, static_cast<long long>(pt.ticks - pt.mismatches),
-          static_cast<long long>(pt.ticks)));
+          "the AVR (wfstep.elf) equal to the firmware's COMMANDs %zu/%zu; goal-mode runs: host "
+          "core == AVR in %lld/%lld ticks.",
+          fw_same, fw_cmp, wf_same, wf_cmp, static_cast<long long>(modes_ticks - modes_mismatches),
+          static_cast<long long>(modes_ticks)));
   say(fmt("Size: %s", size_line.empty() ? "(size report not found)" : size_line.c_str()));
   say("");
   say("### (b) round trip SONAR published -> WHEEL_CMD received (LCM side)");

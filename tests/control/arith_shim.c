@@ -1,0 +1,14 @@
+/* The control core's static arithmetic helpers, reachable from a test:
+ * src/control/wallfollow.c compiled once more with its public functions
+ * renamed (wf_arith_*), and a wrapper per helper. Test-only. */
+#define wf_params_default wf_arith_params_default
+#define wf_params_check wf_arith_params_check
+#define wf_init wf_arith_init
+#define wf_step wf_arith_step
+#define wf_output_stop wf_arith_output_stop
+#include "../../src/control/wallfollow.c"
+
+#include "arith_shim.h"
+
+uint16_t wf_arith_echo_for(uint32_t mm, uint16_t c) { return wf_echo_for(mm, c); }
+uint32_t wf_arith_udiv(uint32_t n, uint16_t d) { return wf_udiv(n, d); }

@@ -1,0 +1,20 @@
+/* See arith_shim.c. */
+#ifndef ECHORIG_TESTS_CONTROL_ARITH_SHIM_H
+#define ECHORIG_TESTS_CONTROL_ARITH_SHIM_H
+
+#include "echorig/control/wallfollow.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+void wf_arith_params_default(wf_params_t *p);
+void wf_arith_init(wf_state_t *s, const wf_params_t *p);
+uint16_t wf_arith_echo_for(uint32_t mm, uint16_t c);
+uint32_t wf_arith_udiv(uint32_t n, uint16_t d);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
