@@ -375,6 +375,7 @@ Board::~Board() {
 
 int Board::run_until(uint64_t target) {
   while (avr_->cycle < target) {
+    if (avr_->state == cpu_Running) instructions_++;
     int st = avr_run(avr_);
     if (st == cpu_Crashed) return 1;
     if (st == cpu_Done || st == cpu_Stopped) return 2;

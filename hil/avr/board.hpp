@@ -113,6 +113,9 @@ class Board {
   size_t uart_take(uint8_t* buf, size_t max);
 
   uint64_t cycle() const;
+  /// Instructions the MCU executed (steps of a running core; a sleeping
+  /// core is skipped to its next event without any).
+  uint64_t instructions() const { return instructions_; }
   uint32_t frequency() const { return freq_; }
   double emulated_seconds() const;
   uint32_t resets() const;
@@ -169,6 +172,7 @@ class Board {
   std::vector<PinChannel> pins_;
   std::vector<std::unique_ptr<PinHook>> hooks_;
   uint32_t seen_resets_ = 0;
+  uint64_t instructions_ = 0;
   // tick measurement
   uint8_t (*udr_prev_)(avr_t*, uint16_t, void*) = nullptr;
   void* udr_prev_param_ = nullptr;

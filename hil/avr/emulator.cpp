@@ -299,6 +299,7 @@ bool write_report(const std::string& path, const std::string& elf, const Board& 
   j["firmware"] = elf;
   j["f_cpu_hz"] = b.frequency();
   j["cycles"] = b.cycle();
+  j["instructions"] = b.instructions();
   j["emulated_s"] = b.emulated_seconds();
   j["wall_s"] = wall_s;
   j["cpu_s"] = cpu_seconds();

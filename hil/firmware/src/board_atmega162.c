@@ -146,6 +146,13 @@ uint32_t board_micros(void) {
 static volatile uint8_t rx_buf[RX_SIZE], tx_buf[TX_SIZE];
 static volatile uint8_t rx_head, rx_tail, tx_head, tx_tail;
 static volatile uint16_t rx_lost;
+/* Set by the RX handler when the main loop has work: a frame delimiter
+ * stored (a frame may be complete), and every half ring of bytes stored (a
+ * long run without one is drained long before the ring overflows).
+ * Cleared by board_idle as it returns, with interrupts off, so none is
+ * lost: the pass that follows reads every byte stored before (its budget,
+ * FW_RX_BUDGET, is larger than the ring). */
+static volatile uint8_t rx_wake;
 
 NESTING_ISR(USART0_RXC_vect, UCSR0B, RXCIE0, __vector_nesting_usart0_rx) {
   uint8_t st = UCSR0A;
@@ -157,6 +164,7 @@ NESTING_ISR(USART0_RXC_vect, UCSR0B, RXCIE0, __vector_nesting_usart0_rx) {
   } else {
     rx_buf[rx_head] = b;
     rx_head = next;
+    if (b == 0u || !(next & (RX_SIZE / 2u - 1u))) rx_wake = 1;
   }
   NESTING_END(UCSR0B, RXCIE0);
 }
@@ -370,20 +378,33 @@ uint8_t board_reset_cause(void) { return (uint8_t)(reset_cause_raw & 0x1Fu); }
 
 void board_watchdog_kick(void) { wdt_reset(); }
 
+/* Sleeps through every interrupt that brings the main loop no work --
+ * received bytes before their frame's delimiter, transmitted bytes, the
+ * time base -- so a frame costs one main-loop pass, not one per byte.
+ * Returns when the RX handler flags work or once max_us (<= 60 ms) have
+ * passed, at the first time-base period after them: never early. The flag
+ * is tested with interrupts off and `sei` is followed by `sleep` before
+ * any handler can run, so a flag set in between ends that very sleep: no
+ * byte waits for a later one. Budgets under one period (robot mode, TX
+ * waits) poll without sleeping. Time is the low 16 bits of t3_base_us
+ * (exact differences below 65.5 ms); idle mode is SM2..0 = 0, as after
+ * any reset (nothing else writes them). */
 void board_idle(uint32_t max_us) {
-  /* any interrupt wakes the CPU, the time base at least every 5 ms; with a
-   * shorter budget (robot mode) the loop polls without sleeping */
+  volatile uint16_t *tb_low = (volatile uint16_t *)&t3_base_us;
+  uint16_t t0, lim;
   if (max_us < FW_TB_PERIOD_US) return;
+  lim = (uint16_t)((uint16_t)max_us + FW_TB_PERIOD_US);
   cli();
-  if (rx_tail != rx_head) { /* work pending: do not sleep */
+  t0 = *tb_low;
+  while (!rx_wake && (uint16_t)(*tb_low - t0) < lim) {
+    MCUCR |= (uint8_t)(1 << SE);
     sei();
-    return;
+    sleep_cpu();
+    MCUCR = (uint8_t)(MCUCR & ~(1 << SE));
+    cli();
   }
-  MCUCR = (uint8_t)(MCUCR & ~((1 << SM1) | (1 << SE))); /* idle mode */
-  MCUCR |= (uint8_t)(1 << SE);
+  rx_wake = 0;
   sei();
-  sleep_cpu(); /* the instruction after sei runs first: no lost wake-up */
-  MCUCR = (uint8_t)(MCUCR & ~(1 << SE));
 }
 
 void board_init(void) {

@@ -413,6 +413,9 @@ uint32_t fw_app_idle_budget_us(const fw_app_t *a) {
   return 500u; /* sonar edges and compass bytes: poll often */
 #else
   (void)a;
-  return 5000u; /* sleep until a byte arrives or the next 5 ms tick */
+  /* the board sleeps until a frame is complete: the loop still wakes this
+   * often for its own timers (watchdog, stale stop, BOOT, STATUS, a HELLO
+   * answer held back by its rate limit) */
+  return FW_IDLE_MAX_US;
 #endif
 }

@@ -44,6 +44,11 @@ extern "C" {
 #define FW_BOOT_REPEAT_US 1000000UL   /* BOOT every 1 s until PARAMS applied */
 #define FW_STATUS_PERIOD_US 1000000UL /* STATUS heartbeat */
 #define FW_TX_DEADLINE_US 20000UL     /* give up a frame after 20 ms */
+/* HIL mode: the longest idle sleep without a frame, i.e. how late the
+ * stale stop, BOOT, STATUS and a rate-limited HELLO answer may come (by
+ * one more 5 ms time-base period at most); the watchdog is kicked far
+ * inside its ~0.26 s timeout. */
+#define FW_IDLE_MAX_US 20000UL
 /* BOOT answers to HELLO at most this often (a HELLO flood gets one BOOT per
  * interval; a HELLO inside it is answered when it has passed). 40 ms keeps
  * the answers to a HELLO every control period (>= 50 ms in the tests,

@@ -40,8 +40,11 @@ static inline uint32_t fw_ticks_to_us(uint32_t ticks) {
  * floor(x / 1152) = floor(floor(x / 128) / 9), and floor(y / 9) =
  * (y * 58255) >> 19 for y < 74898 (here y < 45000). */
 static inline uint16_t fw_tb_ticks_to_us(uint16_t t) {
-  uint16_t y = (uint16_t)(((uint32_t)t * FW_TICKS_DEN) >> 7);
-  return (uint16_t)(((uint32_t)y * 58255UL) >> 19);
+  /* >> 7 as << 1 then >> 8, >> 19 as >> 16 then >> 3: avr-gcc turns
+   * shifts by whole bytes into register moves but any other 32-bit shift
+   * into a loop of one bit per pass */
+  uint16_t y = (uint16_t)((((uint32_t)t * FW_TICKS_DEN) << 1) >> 8);
+  return (uint16_t)((uint16_t)(((uint32_t)y * 58255UL) >> 16) >> 3);
 }
 
 /* The same in eighths of a us, floor(t * 625 / 144), for the echo edges:
