@@ -331,10 +331,11 @@ std::string Board::load_image(const Options& opt) {
   avr_->frequency = freq_;
   avr_->log = LOG_ERROR;
   // Never usleep() inside simavr: pacing to the wall clock is the caller's.
-  avr_->sleep = [](avr_t*, avr_cycle_count_t) {};
+  echorig_m162_count_sleep(avr_);
   // Reset so every peripheral sees the final frequency (watchdog, UART).
   avr_reset(avr_);
   avr_regbit_set(avr_, avr_->reset_flags.porf);
+  allow_batches();
   return {};
 }
 
@@ -373,20 +374,43 @@ Board::~Board() {
   }
 }
 
+// simavr runs a batch of instructions per call, up to the next cycle timer
+// (run_cycle_limit, which its reset sets to 1, caps the batch), and ends a
+// batch early for anything that needs the core loop: a pending interrupt,
+// a sleep. A timer at `target` ends the last batch at the first instruction
+// boundary at or past it, where single steps stopped too, and ends a sleep
+// exactly there: a run never overshoots into the next period, whatever
+// event the sleeping core would have jumped to.
 int Board::run_until(uint64_t target) {
-  while (avr_->cycle < target) {
-    if (avr_->state == cpu_Running) instructions_++;
-    int st = avr_run(avr_);
-    if (st == cpu_Crashed) return 1;
-    if (st == cpu_Done || st == cpu_Stopped) return 2;
-    uint32_t r = echorig_m162_reset_count(avr_);
-    if (r != seen_resets_) {
-      seen_resets_ = r;
+  avr_t* const avr = avr_;
+  if (avr->cycle >= target) return 0;
+  avr_cycle_timer_register(avr, target - avr->cycle, &Board::stop_timer, this);
+  const uint32_t* const resets = echorig_m162_reset_counter(avr);
+  int rc = 0;
+  while (avr->cycle < target) {
+    avr->run(avr);
+    const int st = avr->state;
+    if (st == cpu_Crashed || st == cpu_Done || st == cpu_Stopped) {
+      rc = st == cpu_Crashed ? 1 : 2;
+      break;
+    }
+    if (*resets != seen_resets_) {
+      seen_resets_ = *resets;
       reset_pins();
+      // the reset cleared simavr's timers, this run's stop timer with them
+      if (avr->cycle < target)
+        avr_cycle_timer_register(avr, target - avr->cycle, &Board::stop_timer, this);
+    }
+    if (tx_frame_end_ && stop_at_frame_end_) {
+      tx_frame_end_ = false;
+      break;
     }
   }
-  return 0;
+  avr_cycle_timer_cancel(avr, &Board::stop_timer, this);
+  return rc;
 }
+
+uint64_t Board::stop_timer(avr_t*, uint64_t, void*) { return 0; }
 
 void Board::reset_pins() {
   for (auto& ch : pins_) {
@@ -399,7 +423,12 @@ void Board::reset_pins() {
   feeding_ = false;  // simavr's cycle timers were cleared by the reset
   if (!rxq_.empty()) start_feed();
   if (wake_period_ > 0) avr_cycle_timer_register(avr_, wake_period_, &Board::wake_timer, this);
+  allow_batches();
 }
+
+// Batches as long as the next timer allows (see run_until); simavr's reset
+// sets the limit back to single steps.
+void Board::allow_batches() { avr_->run_cycle_limit = kBatchLimit; }
 
 void Board::set_wake_period(uint64_t cycles) {
   avr_cycle_timer_cancel(avr_, &Board::wake_timer, this);
@@ -456,7 +485,10 @@ void Board::on_xoff(avr_irq_t*, uint32_t value, void* p) {
 
 void Board::on_uart_out(avr_irq_t*, uint32_t value, void* p) {
   auto* b = static_cast<Board*>(p);
-  b->txq_.push_back(static_cast<uint8_t>(value & 0xFFu));
+  const auto byte = static_cast<uint8_t>(value & 0xFFu);
+  b->txq_.push_back(byte);
+  if (byte == 0 && b->tx_in_frame_) b->tx_frame_end_ = true;
+  b->tx_in_frame_ = byte != 0;
   if (b->txq_.size() > (1u << 20)) b->txq_.pop_front();  // nobody reads: cap
   if (b->tick_pending_) {
     b->tick_pending_ = false;
@@ -525,6 +557,7 @@ size_t Board::uart_take(uint8_t* buf, size_t max) {
 }
 
 uint64_t Board::cycle() const { return avr_->cycle; }
+uint64_t Board::active_cycles() const { return avr_->cycle - echorig_m162_slept_cycles(avr_); }
 double Board::emulated_seconds() const {
   return static_cast<double>(avr_->cycle) / static_cast<double>(freq_);
 }

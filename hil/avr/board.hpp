@@ -90,10 +90,16 @@ class Board {
   Board(const Board&) = delete;
   Board& operator=(const Board&) = delete;
 
-  /// Runs the MCU until its cycle counter reaches `cycle` or it stops.
+  /// Runs the MCU until its cycle counter reaches `cycle` (the first
+  /// instruction boundary at or past it; a sleeping MCU stops exactly
+  /// there) or it stops.
   /// Returns 0 while running, 1 if the firmware crashed (simavr
   /// cpu_Crashed), 2 if it halted (sleep with interrupts off / cpu_Done).
   int run_until(uint64_t cycle);
+  /// With `on`, run_until also returns (0) right after the MCU transmitted
+  /// the 0x00 that ends a non-empty frame, so a caller that passes whole
+  /// frames on can run to a far target instead of polling in short slices.
+  void set_stop_at_frame_end(bool on) { stop_at_frame_end_ = on; }
 
   /// Bounds how far a sleeping MCU is fast-forwarded: simavr jumps a
   /// sleeping CPU straight to its next timer event (up to the firmware's
@@ -113,9 +119,9 @@ class Board {
   size_t uart_take(uint8_t* buf, size_t max);
 
   uint64_t cycle() const;
-  /// Instructions the MCU executed (steps of a running core; a sleeping
-  /// core is skipped to its next event without any).
-  uint64_t instructions() const { return instructions_; }
+  /// Cycles the MCU spent awake (running instructions and entering
+  /// interrupts), i.e. all cycles but those it slept through.
+  uint64_t active_cycles() const;
   uint32_t frequency() const { return freq_; }
   double emulated_seconds() const;
   uint32_t resets() const;
@@ -151,6 +157,11 @@ class Board {
   static void on_pin(::avr_irq_t* irq, uint32_t value, void* p);
   static uint64_t feed_timer(avr_t* avr, uint64_t when, void* p);
   static uint64_t wake_timer(avr_t* avr, uint64_t when, void* p);
+  static uint64_t stop_timer(avr_t* avr, uint64_t when, void* p);
+  void allow_batches();
+  // Longest instruction batch simavr may run per call (cycles); the next
+  // cycle timer ends a batch sooner.
+  static constexpr uint64_t kBatchLimit = 1u << 16;
   static uint8_t udr_read(avr_t* avr, uint16_t addr, void* p);
   void start_feed();
   void reset_pins();
@@ -172,7 +183,9 @@ class Board {
   std::vector<PinChannel> pins_;
   std::vector<std::unique_ptr<PinHook>> hooks_;
   uint32_t seen_resets_ = 0;
-  uint64_t instructions_ = 0;
+  bool stop_at_frame_end_ = false;
+  bool tx_in_frame_ = false;   // the last byte out was not 0x00
+  bool tx_frame_end_ = false;  // the last byte out ended a frame
   // tick measurement
   uint8_t (*udr_prev_)(avr_t*, uint16_t, void*) = nullptr;
   void* udr_prev_param_ = nullptr;

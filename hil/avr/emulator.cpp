@@ -132,8 +132,9 @@ class PinsPublisher {
   uint32_t tmin_ = 0, tmax_ = 0;
 };
 
-// The run loop: emulated time in chunks of 100 us, the pty serviced after
-// each, and the pacing the options ask for.
+// The run loop: emulated time in chunks of 100 us (lockstep: up to the
+// period boundary or a finished MCU frame), the pty serviced after each,
+// and the pacing the options ask for.
 class Emulator {
  public:
   Emulator(const AvrOptions& o, Board& b, PtyBridge& pty, FILE* ulog, PinsPublisher& pins)
@@ -145,6 +146,10 @@ class Emulator {
     // Paced to the wall clock: never let a sleeping MCU run ahead by more
     // than one slice, or host bytes would enter the UART late.
     if (o.speed > 0) b.set_wake_period(chunk_);
+    // Lockstep: host bytes enter only at boundaries, so nothing needs a
+    // slice; the MCU runs to the boundary and stops early only to pass a
+    // finished frame on at once.
+    if (lockstep()) b.set_stop_at_frame_end(true);
   }
 
   // Returns the exit status.
@@ -172,8 +177,8 @@ class Emulator {
   bool lockstep() const { return o_.speed < 0; }
 
   int run_chunk() {
-    uint64_t target = std::min(b_.cycle() + chunk_, stop_cycle_);
-    if (lockstep()) target = std::min(target, gate_.budget());
+    const uint64_t target =
+        std::min(lockstep() ? gate_.budget() : b_.cycle() + chunk_, stop_cycle_);
     const int st = target > b_.cycle() ? b_.run_until(target) : 0;
     if (st == 1) {
       fprintf(stderr, "echorig-avr: firmware crashed at cycle %llu (simavr cpu_Crashed)\n",
@@ -299,7 +304,7 @@ bool write_report(const std::string& path, const std::string& elf, const Board& 
   j["firmware"] = elf;
   j["f_cpu_hz"] = b.frequency();
   j["cycles"] = b.cycle();
-  j["instructions"] = b.instructions();
+  j["active_cycles"] = b.active_cycles();
   j["emulated_s"] = b.emulated_seconds();
   j["wall_s"] = wall_s;
   j["cpu_s"] = cpu_seconds();

@@ -140,6 +140,7 @@ typedef struct m162 {
   m162_wrap_t wdtcr; /* simavr's WDTCR write hook, wrapped */
   void (*watchdog_reset)(avr_io_t *io); /* simavr's watchdog reset */
   uint32_t resets;
+  uint64_t slept; /* cycles slept through (sleep hook) */
   int initialised;
 } m162_t;
 
@@ -745,6 +746,22 @@ const avr_kind_t echorig_m162_kind = {
 
 uint32_t echorig_m162_reset_count(const avr_t *avr) {
   return avr ? ((const m162_t *)avr)->resets : 0;
+}
+
+const uint32_t *echorig_m162_reset_counter(const avr_t *avr) {
+  return &((const m162_t *)avr)->resets;
+}
+
+/* simavr calls the sleep hook with the cycles a sleeping core skips (then
+ * adds one more for the step itself); wall-clock pacing is the caller's. */
+static void m162_count_sleep(avr_t *avr, avr_cycle_count_t how_long) {
+  ((m162_t *)avr)->slept += how_long + 1u;
+}
+
+void echorig_m162_count_sleep(avr_t *avr) { avr->sleep = m162_count_sleep; }
+
+uint64_t echorig_m162_slept_cycles(const avr_t *avr) {
+  return avr ? ((const m162_t *)avr)->slept : 0;
 }
 
 int echorig_m162_uart_timing(const avr_t *avr, int n,

@@ -44,6 +44,15 @@ extern const avr_kind_t echorig_m162_kind;
 /* Number of resets (power-on excluded) the core has gone through since
  * avr_init: watchdog resets and explicit avr_reset() calls. */
 uint32_t echorig_m162_reset_count(const avr_t *avr);
+/* The same counter's address, for a run loop that checks it after every
+ * instruction without a call. */
+const uint32_t *echorig_m162_reset_counter(const avr_t *avr);
+
+/* Installs a sleep hook that never waits and counts the cycles a sleeping
+ * core skips; echorig_m162_slept_cycles() returns their sum (all resets
+ * included). */
+void echorig_m162_count_sleep(avr_t *avr);
+uint64_t echorig_m162_slept_cycles(const avr_t *avr);
 
 /* The baud timing the core currently uses for USART n (0 or 1): emulated CPU
  * cycles per character frame (start + data + parity if enabled + stop bits)

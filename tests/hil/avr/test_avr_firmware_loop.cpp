@@ -440,7 +440,10 @@ TEST(AvrFirmwareLoop, LockstepEmulatedTimeStandsStillWhileTheHostIsSilent) {
   ASSERT_EQ(write(avr.fd, hello, n), static_cast<ssize_t>(n));
   std::vector<hil_boot_t> b = avr.boots_within(30000, true);
   ASSERT_FALSE(b.empty()) << "no BOOT answer to HELLO";
-  EXPECT_GE(b[0].uptime_ms, 50u);
+  // the HELLO enters at the end of the granted first period (50 ms after
+  // power-on); uptime counts from the firmware's init, which follows the
+  // C runtime's start-up by a fraction of a millisecond
+  EXPECT_GE(b[0].uptime_ms, 49u);
   EXPECT_LT(b[0].uptime_ms, 100u) << "emulated time ran while the host was silent";
   EXPECT_TRUE(b[0].reset_cause & HIL_RESET_POWER_ON);
   // silent again: still no time passes, so a second HELLO is answered one
