@@ -63,10 +63,12 @@ uint16_t board_serial_overruns(void);
 /* Restart the hardware watchdog timeout. */
 void board_watchdog_kick(void);
 
-/* Nothing to do until the next interrupt / byte / timeout of at most
- * max_us: the host blocks in poll(); the chip sleeps (idle mode) until the
- * next interrupt -- at the latest its 5 ms time-base tick -- when max_us
- * >= 5000, and returns at once for shorter budgets (busy polling). */
+/* Nothing to do until work arrives or max_us (<= 60 ms) have passed: the
+ * host blocks in poll() until a byte arrives; the chip (max_us >= 5000)
+ * sleeps in idle mode through interrupts that bring no work and returns
+ * when a frame delimiter (or half a receive buffer) has arrived or max_us
+ * have passed, at the next 5 ms time-base tick after them; shorter budgets
+ * return at once (busy polling). */
 void board_idle(uint32_t max_us);
 
 /* Cumulative wheel encoder counts (robot mode; 0 on boards without). */
