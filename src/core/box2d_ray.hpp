@@ -61,13 +61,17 @@ inline bool ScanTarget::cast_polygon(const b2Vec2& p2, float max_fraction, float
   for (int32 i = 0; i < poly.m_count; ++i) {
     const float num = numerator_[i];
     const float den = b2Dot(poly.m_normals[i], d);
-    if (den == 0.0f) {
-      if (num < 0.0f) return false;
-    } else if (den < 0.0f && num < lower * den) {
-      lower = num / den;
-      entered = i;
-    } else if (den > 0.0f && num < upper * den) {
-      upper = num / den;
+    // Box2D tests den == 0 first; the three cases exclude each other (and
+    // a NaN takes none), so testing the common ones first is the same.
+    if (den < 0.0f) {
+      if (num < lower * den) {
+        lower = num / den;
+        entered = i;
+      }
+    } else if (den > 0.0f) {
+      if (num < upper * den) upper = num / den;
+    } else if (den == 0.0f && num < 0.0f) {
+      return false;
     }
     if (upper < lower) return false;
   }

@@ -208,7 +208,7 @@ double SonarEcho::beam(double cos_off, EchoMemo* memo) const {
 void SonarEcho::plane(size_t j, const View& tx, const View& rx, bool self, double min_amp,
                       double max_range, std::vector<EchoReturn>& out) const {
   const EchoSegment& s = sc_.segments[j];
-  const double da = dot(tx.o - s.a, s.n), db = dot(rx.o - s.a, s.n);
+  const double da = dot(tx.o - s.a, s.n), db = self ? da : dot(rx.o - s.a, s.n);
   if (da == 0.0 || db == 0.0 || (da > 0.0) != (db > 0.0)) return;  // not one side
   if (!s.two_sided && da < 0.0) return;                             // behind the face
   if (0.5 * (std::fabs(da) + std::fabs(db)) > max_range) return;    // later than the best
@@ -339,9 +339,10 @@ void SonarEcho::mask_segments(const View& v, size_t begin, size_t end, uint64_t*
   for (size_t j = begin; j < end; ++j) {
     const EchoSegment& s = sc_.segments[j];
     const double d = dot(v.o - s.a, s.n);
-    const bool side = s.two_sided ? d != 0.0 : d > 0.0;
-    const bool ahead = dot(v.axis, s.a - v.o) > 0.0 || dot(v.axis, s.b - v.o) > 0.0;
-    if (side && ahead && std::fabs(d) <= 2.0 * cfg_.plane_range_m) {
+    // Cheapest tests first; each is pure, so the order changes no result.
+    if (!(s.two_sided ? d != 0.0 : d > 0.0) || !(std::fabs(d) <= 2.0 * cfg_.plane_range_m))
+      continue;
+    if (dot(v.axis, s.a - v.o) > 0.0 || dot(v.axis, s.b - v.o) > 0.0) {
       seg_ok[j / 64] |= uint64_t{1} << (j % 64);
       reach.seg_d = std::min(reach.seg_d, std::fabs(d));
     }
