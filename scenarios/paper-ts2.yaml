@@ -28,6 +28,9 @@ controller:
   step2_v1: 0.3                  # rad/s (paper 0.6)
   step2_v2: 0.04                 # rad/s (paper 0.2); also the Step 4 turn rate
   sensor_timeout_s: 5.0          # s: sensors arrive every 2 s, so "stale" must be longer
+  scan_deg: 0                    # straight Steps 1/4 as the paper: the scan swings at
+                                 # step2_v2 (0.04 rad/s here, 4.6 deg per sample), far
+                                 # too slow to look anywhere at t_s = 2 s
 sim:
   physics_dt: 0.005              # s (400 steps per control period)
   control_period: 2.0            # s, the paper's t_s

@@ -192,6 +192,8 @@ struct ControllerConfig {
   Goal goal = Goal::Area;           // area: the paper; point: reach target.center
   double goal_tolerance = 0.05;     // m, point goal: stop this close (estimate)
   double turn_v2 = 0.4;             // rad/s, a turn on the spot (front guard, point goal)
+  double scan_deg = 20.0;           // deg: Steps 1/4 swing the heading +-scan_deg about
+                                    // the goal heading; 0: off (paper: straight)
 };
 
 // ---------------------------------------------------------------- sim

@@ -385,6 +385,7 @@ void wf_params_default(wf_params_t *p) {
   p->tolerance_mm = 50;
   p->half_tick_q10 = 3318u; /* pi * 33 mm / 32 ticks, * 1024 */
   p->turn_v2_mrad_s = 400;
+  p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
 }
 
 /* ------------------------------------------------------------ checks */
@@ -422,7 +423,7 @@ int wf_params_check(const wf_params_t *p) {
   if (!p) return WF_EPARAM_GEOMETRY;
   if (p->wall_side != WF_SIDE_RIGHT && p->wall_side != WF_SIDE_LEFT)
     return WF_EPARAM_SIDE;
-  if (p->target_az_ddeg >= 3600u || p->leave_window_ddeg > 450u)
+  if (p->target_az_ddeg >= 3600u || p->leave_window_ddeg > 450u || p->scan_ddeg > 900u)
     return WF_EPARAM_AZIMUTH;
   if (p->echo_us_per_cm < 1u || p->echo_us_per_cm > 1000u) return WF_EPARAM_DISTANCE;
   if (p->safe_D_mm < 1u || p->safe_D_mm > 4000u) return WF_EPARAM_DISTANCE;
@@ -635,10 +636,16 @@ static int wf_front_close(const wf_state_t *s, const wf_input_t *in) {
 }
 
 /* Eq. 6 (U1 and U2 closer than safe_D), or one of them closer than the
- * front guard: an edge met off the axis, that only one forward beam hears. */
-static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
+ * front guard: an edge met off the axis, that only one forward beam hears.
+ * With the guard on, one closer than safe_D while the other is silent is a
+ * hit too (a vertex or an edge that only one beam hears: without it the
+ * robot goes on to the guard's distance). On the larger (hi) and the
+ * smaller (lo) echo; "no echo" is the largest value. */
+WF_NOINLINE static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
   uint16_t a = in->echo_us[WF_U1], b = in->echo_us[WF_U2];
-  return (a < s->echo_safe_us && b < s->echo_safe_us) || wf_front_close(s, in);
+  uint16_t hi = a > b ? a : b, lo = a > b ? b : a;
+  if (hi == WF_NO_ECHO && s->echo_guard_us) hi = lo;
+  return hi < s->echo_safe_us || lo < s->echo_guard_us;
 }
 
 /* ------------------------------------------------------------ steps */
@@ -647,6 +654,7 @@ static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
 #define WF_G_ENC 0x01u      /* enc_l/enc_r hold the last encoder counts */
 #define WF_G_SIDE 0x02u     /* Step 3 (point): the robot has left the H-T line */
 #define WF_G_SIDE_POS 0x04u /* ... to the side where (P-H) x (T-H) > 0 */
+#define WF_G_SCAN_R 0x08u   /* Steps 1/4: the scan swings to the right */
 
 static void wf_enter(wf_state_t *s, uint8_t step) {
   s->step = step;
@@ -804,6 +812,25 @@ static void wf_to_target(const wf_state_t *s, wf_goal_t *g) {
   g->d2 = wf_mul16(ax, ax) + wf_mul16(ay, ay);
 }
 
+/* The scan of Steps 1 and 4's drive on: v2 = +-step2_v2, reversed when
+ * the heading is scan_ddeg past the goal heading (err: goal - heading,
+ * > 0 when the goal is clockwise of the heading); the heading hold's v2
+ * (hold) while U1 or U2 hears something within the gate. */
+WF_NOINLINE
+static int16_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                          int16_t err, int16_t hold) {
+  int16_t a = (int16_t)p->scan_ddeg, v = p->step2_v2_mrad_s;
+  uint8_t f = s->flags2;
+  /* something ahead within the gate: hold the heading, so that Eq. 6
+   * meets it square (and Step 2 starts as the paper's does) */
+  if (in->echo_us[WF_U1] < s->echo_gate_us || in->echo_us[WF_U2] < s->echo_gate_us)
+    return hold;
+  if (err >= a) f |= WF_G_SCAN_R;
+  if (err <= -a) f = (uint8_t)(f & ~WF_G_SCAN_R);
+  s->flags2 = f;
+  return (f & WF_G_SCAN_R) ? (int16_t)-v : v;
+}
+
 /* The potential-field approach (Ge & Cui's attractive potential
  * U = k |T - P|^2 / 2, its force k (T - P) pointing at the target): steer
  * toward the force's direction with the heading-hold law, and drive at a
@@ -812,7 +839,7 @@ static void wf_to_target(const wf_state_t *s, wf_goal_t *g) {
  * the bearing: turn on the spot at turn_v2 first (no orbiting a point closer
  * than the turning radius). Obstacles are the Steps 2-3's business (their
  * repulsion is the wall following). */
-static void wf_approach(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                         const wf_goal_t *g, uint8_t step, wf_output_t *out) {
   int16_t err = wf_angle_diff(wf_bearing(g->dx, g->dy), in->azimuth_ddeg);
   int32_t v2, u = p->step1_v1_mrad_s, lo = p->step2_v1_mrad_s;
@@ -823,7 +850,9 @@ static void wf_approach(const wf_state_t *s, const wf_params_t *p, const wf_inpu
   }
   v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
                   -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
-  if (g->d2 < (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && u > lo) {
+  if (g->d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM) {
+    if (p->scan_ddeg) v2 = wf_scan_v2(s, p, in, err, (int16_t)v2); /* none near the point */
+  } else if (u > lo) {
     uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)g->d2 >> 2));
     u = lo + (int32_t)WF_BITS(x, 14);
   }
@@ -875,7 +904,7 @@ static int wf_line_met(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g) 
 
 /* Straight drive toward target_az with the compass heading hold (Step 1 and
  * Step 4's drive on), area goal. */
-static void wf_drive_to_target(const wf_state_t *s, const wf_params_t *p,
+static void wf_drive_to_target(wf_state_t *s, const wf_params_t *p,
                                const wf_input_t *in, uint8_t step, wf_output_t *out) {
   int16_t err = wf_angle_diff(p->target_az_ddeg, in->azimuth_ddeg);
   int32_t v2 = 0;
@@ -883,6 +912,7 @@ static void wf_drive_to_target(const wf_state_t *s, const wf_params_t *p,
   if (err > WF_HOLD_DEADBAND_DDEG || err < -WF_HOLD_DEADBAND_DDEG)
     v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
                     -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
+  if (p->scan_ddeg) v2 = wf_scan_v2(s, p, in, err, (int16_t)v2);
   wf_drive(s, p, p->step1_v1_mrad_s, v2, step, out);
 }
 
@@ -914,8 +944,12 @@ static void wf_turn_away(const wf_state_t *s, const wf_params_t *p, const wf_inp
 /* Step 2, Eq. 7. */
 static void wf_step_align(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           int16_t daz, wf_output_t *out) {
-  uint16_t side =
-      wf_side_mm(s, p, in->echo_us[p->wall_side == WF_SIDE_RIGHT ? WF_U5 : WF_U6]);
+  uint16_t e = in->echo_us[p->wall_side == WF_SIDE_RIGHT ? WF_U5 : WF_U6], side;
+  /* with the gate on, Step 2's gate is safe_D: the face just hit ends up
+   * nearer than that beside the robot; a farther echo during the turn is
+   * another edge, whose loss would end Eq. 7 at the wrong heading */
+  if (s->echo_gate_us != WF_NONE16 && e >= s->echo_safe_us) e = WF_NO_ECHO;
+  side = wf_side_mm(s, p, e);
   s->turned_ddeg = wf_add_turn(s->turned_ddeg, daz);
   if (side != WF_NONE16) {
     if (s->prev_side_mm != WF_NONE16) {

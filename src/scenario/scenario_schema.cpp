@@ -473,6 +473,10 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "uint16 mm)");
   t.add("turn_v2", &C::turn_v2, speed_row(0.001),
         "|v2| of a turn on the spot (front guard; point goal: toward the point)");
+  t.add("scan_deg", &C::scan_deg, number("deg", closed(0.0, 90.0)),
+        "Steps 1 and 4's drive on swing the heading +-scan_deg about the goal heading at "
+        "step2_v2, so that the forward and side sonars see faces met obliquely; 0: off (the "
+        "paper: straight on the heading)");
   t.rule("gate_margin < 0 or safe_D + gate_margin <= 4 m (the core's gate in uint16 mm)",
          [](const Checker& c, const std::string& k, const ControllerConfig& cc) {
            if (cc.gate_margin >= 0.0 && !(cc.safe_D + cc.gate_margin <= 4.0))

@@ -2,6 +2,7 @@
 // sequences: Table 1, every branch of Eq. 8, the Step 2 end, Step 4, safety.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -83,6 +84,8 @@ class Core : public ::testing::Test {
 // ---------------------------------------------------------------- Table 1
 
 TEST_F(Core, Table1Step1StraightPulses) {
+  p.scan_ddeg = 0;  // the paper: straight
+  wf_init(&s, &p);
   const wf_output_t o = step(input(0));
   EXPECT_EQ(o.step, WF_STEP_TO_TARGET);
   EXPECT_EQ(o.events, 0);
@@ -391,6 +394,8 @@ TEST_F(Core, Step4TurnsTowardTheTargetThenDrivesAndRehits) {
 }
 
 TEST_F(Core, HeadingHoldSteersBackTowardTheTarget) {
+  p.scan_ddeg = 0;  // the paper's hold (the scan replaces it: below)
+  wf_init(&s, &p);
   wf_output_t o = step(input(50));  // 5 deg east of target 0: turn left
   EXPECT_GT(o.v2_mrad_s, 0);
   o = step(input(3550));  // 5 deg west: turn right
@@ -408,12 +413,54 @@ bool is_stop(const wf_output_t& o) {
 }
 
 TEST_F(Core, NoEchoEverywhereInStep1NeverHitsOrTurns) {
+  p.scan_ddeg = 0;  // the paper: straight
+  wf_init(&s, &p);
   for (int k = 0; k < 500; ++k) {
     const wf_output_t o = step(input(0));
     ASSERT_EQ(o.step, WF_STEP_TO_TARGET);
     ASSERT_EQ(o.events, 0);
     ASSERT_EQ(o.v2_mrad_s, 0);
   }
+}
+
+// The scan (default): with nothing ahead the heading swings at step2_v2
+// between target - scan and target + scan; it reverses only past the edge.
+TEST_F(Core, ScanSwingsTheHeadingWithinItsAmplitudeWhileNothingIsAhead) {
+  ASSERT_GT(p.scan_ddeg, 0u);
+  const int amp = p.scan_ddeg;
+  int az = 0, lo = 0, hi = 0, reversals = 0, last = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const wf_output_t o = step(input(static_cast<uint16_t>((az + 3600) % 3600)));
+    ASSERT_EQ(o.step, WF_STEP_TO_TARGET);
+    ASSERT_EQ(std::abs(o.v2_mrad_s), p.step2_v2_mrad_s);
+    if (last && o.v2_mrad_s != last) ++reversals;
+    last = o.v2_mrad_s;
+    az -= o.v2_mrad_s > 0 ? 7 : -7;  // a left turn (v2 > 0) lowers the azimuth
+    lo = std::min(lo, az);
+    hi = std::max(hi, az);
+  }
+  EXPECT_GT(reversals, 20);
+  EXPECT_LE(hi, amp + 7);
+  EXPECT_GE(lo, -amp - 7);
+  EXPECT_GE(hi, amp);
+  EXPECT_LE(lo, -amp);
+}
+
+// Something ahead within the gate: the heading hold, so that Eq. 6 meets it
+// square; a single forward sonar within safe_D with the other one silent is
+// a hit (a vertex only one beam hears), with the front guard on.
+TEST_F(Core, ScanHoldsTheHeadingWithAnEchoAheadAndOneSilentBeamCanHit) {
+  wf_output_t o = step(input(0, cm(40), kNo));
+  EXPECT_EQ(o.v2_mrad_s, 0);  // on the heading: the hold's dead band
+  o = step(input(50, cm(40), kNo));
+  EXPECT_GT(o.v2_mrad_s, 0);
+  EXPECT_LT(o.v2_mrad_s, p.step2_v2_mrad_s);  // the hold's gain, not the scan
+  o = step(input(0, kNo, cm(20)));
+  EXPECT_EQ(o.events & WF_EVENT_HIT, WF_EVENT_HIT);
+  p.front_guard_mm = 0;  // the paper's Eq. 6: both beams
+  wf_init(&s, &p);
+  o = step(input(0, kNo, cm(20)));
+  EXPECT_EQ(o.events, 0);
 }
 
 TEST_F(Core, NoEchoEverywhereInStep2TurnsBoundedThenStops) {

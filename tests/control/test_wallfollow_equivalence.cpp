@@ -40,6 +40,7 @@ void paper_mode(wf_params_t& p) {
   p.blind_v2_mrad_s = 0;
   p.max_hits = 0;
   p.front_guard_mm = 0;
+  p.scan_ddeg = 0;
   p.goal = WF_GOAL_AREA;
 }
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");

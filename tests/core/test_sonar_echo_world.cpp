@@ -66,6 +66,7 @@ Scenario vertex_first(int sides, SonarModel model) {
   s.obstacles[0].sides = sides;
   s.obstacles[0].rotation_deg = -90.0;  // vertex 0 points south, at the robot
   s.sonar.model = model;
+  s.controller.scan_deg = 0.0;  // the paper's straight Step 1: what the beams see head-on
   return s;
 }
 

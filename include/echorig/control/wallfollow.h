@@ -110,6 +110,12 @@ typedef struct {
                                  mm * 1024 (pi r / ticks_per_rev) */
   int16_t turn_v2_mrad_s;     /* |v2| of a turn on the spot (front guard;
                                  point goal: toward the point) */
+  uint16_t scan_ddeg;         /* Steps 1 and 4's drive on: swing the heading
+                                 +-scan_ddeg about the goal heading at
+                                 step2_v2 (the forward beams then see faces
+                                 met at 35-55 deg, which reflect away from
+                                 every sonar on a straight course);
+                                 0 = off (paper: straight) */
 } wf_params_t;
 
 /* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
@@ -148,6 +154,9 @@ typedef struct {
  * Outside a +-WF_HOLD_DEADBAND_DDEG dead band around target_az the core adds
  * v2 = -WF_HOLD_GAIN_NUM/WF_HOLD_GAIN_DEN mrad/s per ddeg of heading error
  * (0.5 rad/s per rad, stable up to ts ~ 4 s), saturated to step2_v2.
+ * With scan_ddeg set the hold is replaced by the scan: v2 = +-step2_v2,
+ * reversed when the heading is scan_ddeg past the goal heading (the point
+ * goal: no scan within WF_PF_RAMP_MM of the point).
  *
  * Step 2 end (Eq. 7 made robust): the side reading s_k (U5, or U6 for the
  * left side) is filtered for the running minimum as m = min over k of
@@ -217,6 +226,7 @@ typedef struct {
 #define WF_DEFAULT_BLIND_V2 0u              /* = v2_limit, the paper */
 #define WF_DEFAULT_MAX_HITS 8u
 #define WF_DEFAULT_FRONT_GUARD_MM 120u
+#define WF_DEFAULT_SCAN_DDEG 200u           /* +-20 deg */
 
 /* The core's memory between ticks. Opaque in spirit: only wf_* touch it.
  * Fixed size (no padding, host and AVR), no pointers. The first block is

@@ -304,6 +304,7 @@ void wf_params_default(wf_params_t *p) {
   p->tolerance_mm = 50;
   p->half_tick_q10 = 3318u; /* pi * 33 mm / 32 ticks, * 1024 */
   p->turn_v2_mrad_s = 400;
+  p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
 }
 
 /* ------------------------------------------------------------ checks */
@@ -340,7 +341,7 @@ int wf_params_check(const wf_params_t *p) {
   if (!p) return WF_EPARAM_GEOMETRY;
   if (p->wall_side != WF_SIDE_RIGHT && p->wall_side != WF_SIDE_LEFT)
     return WF_EPARAM_SIDE;
-  if (p->target_az_ddeg >= 3600u || p->leave_window_ddeg > 450u)
+  if (p->target_az_ddeg >= 3600u || p->leave_window_ddeg > 450u || p->scan_ddeg > 900u)
     return WF_EPARAM_AZIMUTH;
   if (p->echo_us_per_cm < 1u || p->echo_us_per_cm > 1000u) return WF_EPARAM_DISTANCE;
   if (p->safe_D_mm < 1u || p->safe_D_mm > 4000u) return WF_EPARAM_DISTANCE;
@@ -517,11 +518,15 @@ static int wf_front_close(const wf_state_t *s, const wf_input_t *in) {
 }
 
 /* (Later behaviour, kept in step with the core: one of U1/U2 within the
- * front guard is a hit too.) */
+ * front guard is a hit too; with the guard on, one within safe_D while the
+ * other has no echo as well.) */
 static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
   uint16_t a = in->echo_us[WF_U1], b = in->echo_us[WF_U2];
-  return (a != WF_NO_ECHO && b != WF_NO_ECHO && a < s->echo_safe_us && b < s->echo_safe_us) ||
-         wf_front_close(s, in);
+  int an = a != WF_NO_ECHO, bn = b != WF_NO_ECHO;
+  if (an && bn && a < s->echo_safe_us && b < s->echo_safe_us) return 1;
+  if (s->echo_guard_us && an && !bn && a < s->echo_safe_us) return 1;
+  if (s->echo_guard_us && bn && !an && b < s->echo_safe_us) return 1;
+  return wf_front_close(s, in);
 }
 
 /* ------------------------------------------------------------ steps */
@@ -530,6 +535,7 @@ static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
 #define WF_G_ENC 0x01u      /* enc_l/enc_r hold the last encoder counts */
 #define WF_G_SIDE 0x02u     /* Step 3 (point): the robot has left the H-T line */
 #define WF_G_SIDE_POS 0x04u /* ... to the side where (P-H) x (T-H) > 0 */
+#define WF_G_SCAN_R 0x08u   /* (later behaviour) the scan swings right */
 
 static void wf_enter(wf_state_t *s, uint8_t step) {
   s->step = step;
@@ -677,7 +683,19 @@ static uint32_t wf_to_target(const wf_state_t *s, const wf_params_t *p, int16_t 
  * the bearing: turn on the spot at turn_v2 first (no orbiting a point closer
  * than the turning radius). Obstacles are the Steps 2-3's business (their
  * repulsion is the wall following). */
-static void wf_approach(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+/* (Later behaviour, kept in step with the core: the scan of Steps 1 and
+ * 4's drive on; hold is the heading hold's v2, kept while U1 or U2 hears
+ * something within the gate.) */
+static int32_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                          int16_t err, int32_t hold) {
+  if (in->echo_us[WF_U1] < s->echo_gate_us || in->echo_us[WF_U2] < s->echo_gate_us)
+    return hold;
+  if (err >= (int16_t)p->scan_ddeg) s->flags2 |= WF_G_SCAN_R;
+  if (err <= -(int16_t)p->scan_ddeg) s->flags2 = (uint8_t)(s->flags2 & ~WF_G_SCAN_R);
+  return (s->flags2 & WF_G_SCAN_R) ? -(int32_t)p->step2_v2_mrad_s : p->step2_v2_mrad_s;
+}
+
+static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                         int16_t dx, int16_t dy, uint32_t d2, uint8_t step,
                         wf_output_t *out) {
   int16_t err = wf_angle_diff(wf_bearing(dx, dy), in->azimuth_ddeg);
@@ -689,6 +707,8 @@ static void wf_approach(const wf_state_t *s, const wf_params_t *p, const wf_inpu
   }
   v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
                   -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
+  if (p->scan_ddeg && d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM)
+    v2 = wf_scan_v2(s, p, in, err, v2);
   if (d2 < (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && u > lo)
     u = lo + (int32_t)((wf_mul16((uint16_t)(u - lo), (uint16_t)(d2 >> 2)) >> 14));
   wf_drive(s, p, u, v2, (uint8_t)(step | WF_CENTRE), out);
@@ -739,7 +759,7 @@ static int wf_line_met(wf_state_t *s, const wf_params_t *p) {
 
 /* Straight drive toward target_az with the compass heading hold (Step 1 and
  * Step 4's drive on), area goal. */
-static void wf_drive_to_target(const wf_state_t *s, const wf_params_t *p,
+static void wf_drive_to_target(wf_state_t *s, const wf_params_t *p,
                                const wf_input_t *in, uint8_t step, wf_output_t *out) {
   int16_t err = wf_angle_diff(p->target_az_ddeg, in->azimuth_ddeg);
   int32_t v2 = 0;
@@ -747,6 +767,7 @@ static void wf_drive_to_target(const wf_state_t *s, const wf_params_t *p,
   if (err > WF_HOLD_DEADBAND_DDEG || err < -WF_HOLD_DEADBAND_DDEG)
     v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
                     -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
+  if (p->scan_ddeg) v2 = wf_scan_v2(s, p, in, err, v2);
   wf_drive(s, p, p->step1_v1_mrad_s, v2, step, out);
 }
 
@@ -778,8 +799,10 @@ static void wf_turn_away(const wf_state_t *s, const wf_params_t *p, const wf_inp
 /* Step 2, Eq. 7. */
 static void wf_step_align(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           int16_t daz, wf_output_t *out) {
-  uint16_t side =
-      wf_side_mm(s, p, in->echo_us[p->wall_side == WF_SIDE_RIGHT ? WF_U5 : WF_U6]);
+  uint16_t e = in->echo_us[p->wall_side == WF_SIDE_RIGHT ? WF_U5 : WF_U6], side;
+  /* (later behaviour: with the gate on, Step 2 gates at safe_D) */
+  if (s->echo_gate_us != 0xFFFFu && e != WF_NO_ECHO && e >= s->echo_safe_us) e = WF_NO_ECHO;
+  side = wf_side_mm(s, p, e);
   s->turned_ddeg = wf_add_turn(s->turned_ddeg, daz);
   if (side != WF_NONE16) {
     if (s->prev_side_mm != WF_NONE16) {
