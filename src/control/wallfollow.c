@@ -111,8 +111,8 @@ static uint32_t wf_mul16(uint16_t a, uint16_t b) {
   ((uint16_t)((uint16_t)((uint16_t)((x) >> 16) << (16 - (s))) |    \
               (uint8_t)((uint8_t)((x) >> 8) >> ((s) - 8))))
 
-/* (uint16_t)((a * b) >> 15): a Q15 product. */
-WF_NOINLINE
+/* (uint16_t)((a * b) >> 15): a Q15 product (inlined into its one caller,
+ * the sine polynomial: a call each would cost a fifth of the product). */
 static uint16_t wf_mul_q15(uint16_t a, uint16_t b) {
   uint32_t x = wf_mul16(a, b);
   return WF_BITS(x, 15);
@@ -188,8 +188,12 @@ static int32_t wf_pd_term_any(int32_t k, int32_t x) { return wf_mul_q16(k, x * 1
  * saturation (never reached); the caller puts the sign back. 16-bit
  * arguments: nothing here outlives a product but the two halves. */
 static uint32_t wf_pd_mag(uint16_t k, uint16_t ax) {
-  uint32_t m = wf_mul16(ax, 100u);
-  uint32_t r = (wf_mul16(k, (uint16_t)m) + 0x8000u) >> 16;
+  uint32_t m, r;
+  /* |x| <= 655 (every e and de of a wall within the gate): x * 100 fits
+   * 16 bits, a 16-bit product, and its high half's partial product is 0 */
+  if (ax <= 655u) return (wf_mul16(k, (uint16_t)(ax * 100u)) + 0x8000u) >> 16;
+  m = wf_mul16(ax, 100u);
+  r = (wf_mul16(k, (uint16_t)m) + 0x8000u) >> 16;
   return r + wf_mul16(k, (uint16_t)(m >> 16));
 }
 
@@ -789,6 +793,7 @@ typedef struct {
   int16_t x_mm, y_mm;
   int16_t dx, dy; /* |.| < 2 WF_POINT_MAX_MM */
   uint32_t d2;
+  uint16_t bearing; /* of (dx, dy) once asked for (wf_goal_bearing), else WF_NONE16 */
 } wf_goal_t;
 
 static void wf_to_target(const wf_state_t *s, wf_goal_t *g) {
@@ -800,6 +805,16 @@ static void wf_to_target(const wf_state_t *s, wf_goal_t *g) {
   ax = (uint16_t)(g->dx < 0 ? -g->dx : g->dx);
   ay = (uint16_t)(g->dy < 0 ? -g->dy : g->dy);
   g->d2 = wf_mul16(ax, ax) + wf_mul16(ay, ay);
+  g->bearing = WF_NONE16;
+}
+
+/* The bearing of (g->dx, g->dy), computed at most once a tick (Step 4's
+ * turn asks for it, then its drive on in the same tick). g always points
+ * at wf_step's own, non-const wf_goal_t, so the cast is well defined. */
+static uint16_t wf_goal_bearing(const wf_goal_t *g) {
+  wf_goal_t *m = (wf_goal_t *)(uintptr_t)g;
+  if (m->bearing == WF_NONE16) m->bearing = wf_bearing(g->dx, g->dy);
+  return m->bearing;
 }
 
 /* The potential-field approach (Ge & Cui's attractive potential
@@ -812,7 +827,7 @@ static void wf_to_target(const wf_state_t *s, wf_goal_t *g) {
  * repulsion is the wall following). */
 static void wf_approach(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                         const wf_goal_t *g, uint8_t step, wf_output_t *out) {
-  int16_t err = wf_angle_diff(wf_bearing(g->dx, g->dy), in->azimuth_ddeg);
+  int16_t err = wf_angle_diff(wf_goal_bearing(g), in->azimuth_ddeg);
   int32_t v2, u = p->step1_v1_mrad_s, lo = p->step2_v1_mrad_s;
   if (err > WF_PF_PIVOT_DDEG || err < -WF_PF_PIVOT_DDEG) {
     wf_drive(s, p, 0, err > 0 ? -(int32_t)p->turn_v2_mrad_s : p->turn_v2_mrad_s,
@@ -1059,7 +1074,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
 static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           int16_t daz, const wf_goal_t *g, wf_output_t *out) {
   if (!(s->flags & WF_F_DRIVE)) {
-    uint16_t goal = WF_IS_POINT(p) ? wf_bearing(g->dx, g->dy) : p->target_az_ddeg;
+    uint16_t goal = WF_IS_POINT(p) ? wf_goal_bearing(g) : p->target_az_ddeg;
     s->turned_ddeg = wf_add_turn(s->turned_ddeg, daz);
     if (wf_heading_reached(s, p, in->azimuth_ddeg, goal)) {
       s->flags |= WF_F_DRIVE;

@@ -12,3 +12,4 @@
 
 uint16_t wf_arith_echo_for(uint32_t mm, uint16_t c) { return wf_echo_for(mm, c); }
 uint32_t wf_arith_udiv(uint32_t n, uint16_t d) { return wf_udiv(n, d); }
+uint32_t wf_arith_pd_mag(uint16_t k, uint16_t ax) { return wf_pd_mag(k, ax); }

@@ -12,6 +12,7 @@ void wf_arith_params_default(wf_params_t *p);
 void wf_arith_init(wf_state_t *s, const wf_params_t *p);
 uint16_t wf_arith_echo_for(uint32_t mm, uint16_t c);
 uint32_t wf_arith_udiv(uint32_t n, uint16_t d);
+uint32_t wf_arith_pd_mag(uint16_t k, uint16_t ax);
 
 #ifdef __cplusplus
 }

@@ -1,13 +1,15 @@
 // The control core's arithmetic helpers against the arithmetic they
 // replaced (kept here as oracles): the defaults image in program memory
 // against the field-by-field defaults, wf_init's divisions through
-// wf_udiv's short path against the plain divisions, over the whole valid
+// wf_udiv's short path against the plain divisions, Eq. 8's term with its
+// 16-bit path against the two partial products, over the whole valid
 // domain or random and edge values.
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <cstring>
 #include <random>
+#include <vector>
 
 #include "arith_shim.h"
 
@@ -83,7 +85,28 @@ uint16_t old_echo_for(uint32_t mm, uint16_t c) {
   return static_cast<uint16_t>(n > 0xFFFFu ? 0xFFFFu : n);
 }
 
+// Eq. 8's term magnitude as it was computed before its 16-bit path
+// (oracle): the two partial products of k * (|x| * 100).
+uint32_t old_pd_mag(uint16_t k, uint16_t ax) {
+  const uint32_t m = static_cast<uint32_t>(ax) * 100u;
+  const uint32_t r = (static_cast<uint32_t>(k) * (m & 0xFFFFu) + 0x8000u) >> 16;
+  return r + static_cast<uint32_t>(k) * (m >> 16);
+}
+
 }  // namespace
+
+// Every |x| below 2^15 (both sides of the 16-bit path's bound 655) with
+// edge and random gains below 2^16.
+TEST(WallfollowArith, PdTermEqualsTheTwoPartialProducts) {
+  Rng g(21);
+  std::vector<uint16_t> ks = {0, 1, 2, 2621, 6554, 13107, 32767, 32768, 65534, 65535};
+  for (int i = 0; i < 200; ++i) ks.push_back(static_cast<uint16_t>(uni(g, 0, 65535)));
+  for (const uint16_t k : ks)
+    for (uint32_t ax = 0; ax < 32768u; ++ax)
+      ASSERT_EQ(old_pd_mag(k, static_cast<uint16_t>(ax)),
+                wf_arith_pd_mag(k, static_cast<uint16_t>(ax)))
+          << "k " << k << " |x| " << ax;
+}
 
 TEST(WallfollowArith, DefaultsImageEqualsTheFieldByFieldDefaults) {
   wf_params_t a, b;
