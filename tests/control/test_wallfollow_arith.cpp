@@ -77,6 +77,7 @@ void old_params_default(wf_params_t* p) {
   p->tolerance_mm = 50;
   p->half_tick_q10 = 3318u;
   p->turn_v2_mrad_s = 400;
+  p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
 }
 
 // wf_echo_for as it divided before (oracle).

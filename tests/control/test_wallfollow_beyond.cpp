@@ -219,11 +219,13 @@ TEST_F(Beyond, ChecksTheNewParameters) {
 namespace {
 
 // Step 1: an edge only U1 hears (met off the axis) is a hit within the front
-// guard; the paper (front_guard 0) waits for both beams.
+// guard; the paper (front_guard 0) waits for both beams. (U2 hears something
+// far here: one beam within safe_D with the other silent is a hit too, see
+// test_wallfollow's scan tests.)
 TEST_F(Beyond, OneForwardSonarWithinTheFrontGuardIsAHit) {
   init();
-  EXPECT_EQ(step(input(0, cm(20), kNo)).step, WF_STEP_TO_TARGET);  // beyond the guard
-  const wf_output_t o = step(input(0, cm(10), kNo));
+  EXPECT_EQ(step(input(0, cm(20), cm(60))).step, WF_STEP_TO_TARGET);  // beyond the guard
+  const wf_output_t o = step(input(0, cm(10), cm(60)));
   EXPECT_EQ(o.step, WF_STEP_ALIGN);
   EXPECT_TRUE(o.events & WF_EVENT_HIT);
   p.front_guard_mm = 0;
