@@ -1,7 +1,7 @@
 # The cases of convex-family-area.yaml (the same layouts and seeds) with the
 # paper's own rule: every controller parameter beyond the paper at the value
 # that gives the paper's behaviour back (docs/paper-reproduction.md, "Beyond
-# the paper"): no range gate, no Step 2 fallback, no front guard, no bound
+# the paper"): no range gate, no Step 2 fallback, no front guard, no scan, no bound
 # on the hits. What those parameters buy on the family.
 #   echorig sweep scenarios/sweeps/convex-family-area-paper.yaml --jobs 2
 name: convex-family-area-paper
@@ -16,6 +16,7 @@ set:
   controller.front_guard: 0
   controller.blind_v2: 0
   controller.max_hits: 0
+  controller.scan_deg: 0
 families:
   - name: open
     generate:
