@@ -292,11 +292,18 @@ static void update_clock(fw_app_t *a) {
     a->up_ms += d / 1000u;
     d %= 1000u;
   }
-  /* usual case, d < 60 ms: no 32-bit division on the AVR */
-  a->up_rem_us = (uint16_t)(a->up_rem_us + (uint16_t)d);
-  while (a->up_rem_us >= 1000u) {
-    a->up_rem_us = (uint16_t)(a->up_rem_us - 1000u);
-    ++a->up_ms;
+  /* usual case, d < 60 ms: no 32-bit division on the AVR; the ms are
+   * counted in registers (the loop runs once per ms since the last pass,
+   * tens of times when the loop slept) and stored once */
+  {
+    uint16_t r = (uint16_t)(a->up_rem_us + (uint16_t)d);
+    uint8_t ms = 0;
+    while (r >= 1000u) {
+      r = (uint16_t)(r - 1000u);
+      ++ms;
+    }
+    a->up_rem_us = r;
+    a->up_ms += ms;
   }
 }
 
