@@ -400,6 +400,8 @@ void board_idle(uint32_t max_us) {
     MCUCR |= (uint8_t)(1 << SE);
     sei();
     sleep_cpu();
+    /* SE cleared between SLEEP and cli, as in avr-libc's pattern (with
+     * cli right after SLEEP the emulated core, simavr, stalled here) */
     MCUCR = (uint8_t)(MCUCR & ~(1 << SE));
     cli();
   }

@@ -228,6 +228,12 @@ static void on_params(fw_app_t *a, const hil_frame_t *f) {
   send_ack(a, part, HIL_OK, 0);
 }
 
+/* Out of line (GCC): inlined into the byte loop of read_link, the frame
+ * handlers' locals gave that loop a stack frame too large for direct
+ * addressing, and every received byte paid for it. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 static void on_frame(fw_app_t *a, const hil_frame_t *f) {
   ++a->st.rx_frames;
   switch (f->type) {
