@@ -228,10 +228,12 @@ static void on_params(fw_app_t *a, const hil_frame_t *f) {
   send_ack(a, part, HIL_OK, 0);
 }
 
-/* Out of line (GCC): inlined into the byte loop of read_link, the frame
- * handlers' locals gave that loop a stack frame too large for direct
- * addressing, and every received byte paid for it. */
-#if defined(__GNUC__)
+/* HIL mode, out of line (GCC): inlined into the byte loop of read_link,
+ * the frame handlers' locals gave that loop a stack frame too large for
+ * direct addressing, and every received byte paid for it. (Robot mode
+ * keeps its inlining: its main loop's timing is part of the echo timing
+ * measured in echorig-cosim.) */
+#if defined(__GNUC__) && !ECHORIG_FW_ROBOT
 __attribute__((noinline))
 #endif
 static void on_frame(fw_app_t *a, const hil_frame_t *f) {
