@@ -183,27 +183,32 @@ static int32_t wf_mul_q16(int32_t a, int32_t b) {
 WF_NOINLINE
 static int32_t wf_pd_term_any(int32_t k, int32_t x) { return wf_mul_q16(k, x * 100); }
 
-/* round(k * |x| * 100 / 65536) for k < 2^16, |x| < 2^15: the two partial
- * products of wf_mul_q16(k, x * 100) that are not zero, without its
- * saturation (never reached); the caller puts the sign back. 16-bit
- * arguments: nothing here outlives a product but the two halves. */
-static uint32_t wf_pd_mag(uint16_t k, uint16_t ax) {
-  uint32_t m, r;
-  /* |x| <= 655 (every e and de of a wall within the gate): x * 100 fits
-   * 16 bits, a 16-bit product, and its high half's partial product is 0 */
-  if (ax <= 655u) return (wf_mul16(k, (uint16_t)(ax * 100u)) + 0x8000u) >> 16;
-  m = wf_mul16(ax, 100u);
-  r = (wf_mul16(k, (uint16_t)m) + 0x8000u) >> 16;
+/* round(k * |x| * 100 / 65536) for k < 2^16, 655 < |x| < 2^15: the two
+ * partial products of wf_mul_q16(k, x * 100) that are not zero, without
+ * its saturation (never reached). Not inlined: the registers it keeps
+ * across its products would be saved on every call of the usual path. */
+WF_NOINLINE static uint32_t wf_pd_mag_big(uint16_t k, uint16_t ax) {
+  uint32_t m = wf_mul16(ax, 100u);
+  uint32_t r = (wf_mul16(k, (uint16_t)m) + 0x8000u) >> 16;
   return r + wf_mul16(k, (uint16_t)(m >> 16));
+}
+
+/* The same for any |x| < 2^15; for |x| <= 655 (every e and de of a wall
+ * within the gate) x * 100 fits 16 bits, one 16-bit product, and the high
+ * half's partial product is 0. The caller puts the sign back. */
+static uint32_t wf_pd_mag(uint16_t k, uint16_t ax) {
+  if (ax <= 655u) return (wf_mul16(k, (uint16_t)(ax * 100u)) + 0x8000u) >> 16;
+  return wf_pd_mag_big(k, ax);
 }
 
 /* wf_mul_q16(k, x * 100): Eq. 8's term (gains are rad/s per cm, e in mm,
  * v2 in mrad/s); for 0 <= k < 2^16 and |x| < 2^15 (every checked gain
  * below 1.0 and every e of checked params) through wf_pd_mag. */
 static int32_t wf_pd_term(int32_t k, int32_t x) {
+  uint32_t m;
   if ((uint32_t)k >= 0x10000u || x <= -32768 || x >= 32768) return wf_pd_term_any(k, x);
-  if (x < 0) return -(int32_t)wf_pd_mag((uint16_t)k, (uint16_t)-x);
-  return (int32_t)wf_pd_mag((uint16_t)k, (uint16_t)x);
+  m = wf_pd_mag((uint16_t)k, (uint16_t)(x < 0 ? -x : x));
+  return x < 0 ? -(int32_t)m : (int32_t)m;
 }
 
 /* wf_angle_diff for a state or parameter changed by hand (32 bits; not
