@@ -194,6 +194,10 @@ struct ControllerConfig {
   double turn_v2 = 0.4;             // rad/s, a turn on the spot (front guard, point goal)
   double scan_deg = 20.0;           // deg: Steps 1/4 swing the heading +-scan_deg about
                                     // the goal heading; 0: off (paper: straight)
+  double blind_arc = 0.02;          // m: Step 3's blind turn no tighter than a circle
+                                    // of last side range + blind_arc about the
+                                    // vertex, none in once the front guard hears
+                                    // something; 0: off (paper: v2_limit)
 };
 
 // ---------------------------------------------------------------- sim

@@ -17,6 +17,7 @@ set:
   controller.blind_v2: 0
   controller.max_hits: 0
   controller.scan_deg: 0
+  controller.blind_arc: 0
 families:
   - name: open
     generate:

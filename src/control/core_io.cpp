@@ -172,6 +172,7 @@ void set_beyond_paper(const Scenario& sc, wf_params_t& p) {
   p.half_tick_q10 = clamped<uint16_t>(half_tick_m, 1000.0 * 1024.0, 1.0, 65535.0);
   p.turn_v2_mrad_s = fixed<int16_t>(c.turn_v2, 1000.0);
   p.scan_ddeg = fixed<uint16_t>(c.scan_deg, 10.0);
+  p.blind_arc_mm = fixed<uint16_t>(c.blind_arc, 1000.0);
 }
 
 }  // namespace

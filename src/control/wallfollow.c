@@ -380,7 +380,8 @@ static const wf_params_t wf_defaults WF_FLASH = {
     50,      /* tolerance_mm */
     3318u,   /* half_tick_q10: pi * 33 mm / 32 ticks, * 1024 */
     400,     /* turn_v2 */
-    WF_DEFAULT_SCAN_DDEG /* scan_ddeg */
+    WF_DEFAULT_SCAN_DDEG, /* scan_ddeg */
+    WF_DEFAULT_BLIND_ARC_MM /* blind_arc_mm */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -409,7 +410,8 @@ static int wf_curve_check(const wf_curve_t *c) {
 static int wf_speed_ok(int16_t v, int16_t lo) { return v >= lo && v <= 10000; }
 
 static int wf_extra_check(const wf_params_t *p) {
-  if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u)
+  if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u ||
+      p->blind_arc_mm > 1000u)
     return WF_EPARAM_DISTANCE;
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
   if (p->goal > WF_GOAL_LINE || (p->goal != WF_GOAL_AREA && !WF_POINT_GOAL))
@@ -660,6 +662,8 @@ WF_NOINLINE static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *
 #define WF_G_SIDE 0x02u     /* Step 3 (point): the robot has left the H-T line */
 #define WF_G_SIDE_POS 0x04u /* ... to the side where (P-H) x (T-H) > 0 */
 #define WF_G_SCAN_R 0x08u   /* Steps 1/4: the scan swings to the right */
+#define WF_G_BLIND_HOLD 0x10u /* Step 3: the front guard fired while both
+                                 side sonars were silent */
 
 static void wf_enter(wf_state_t *s, uint8_t step) {
   s->step = step;
@@ -671,7 +675,7 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
   s->e_prev_mm = 0;
   s->lost_ticks = 0;
   s->flags = (uint8_t)(s->flags & ~(WF_F_E_PREV | WF_F_DRIVE));
-  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS));
+  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD));
 }
 
 /* The smallest echo whose range (floor((10 echo + c/2) / c)) is >= mm:
@@ -1027,6 +1031,28 @@ static int32_t wf_pd_case(const wf_params_t *p, int16_t f, int16_t r, uint8_t *p
   return r - d;
 }
 
+/* Step 3's blind turn (both side sonars silent: the rear one has just
+ * passed a convex vertex): |v2| no larger than the yaw rate whose circle,
+ * outer wheel at step3_v1, has the radius R = last rear range + blind_arc
+ * (about the vertex, so the body rounds it at the distance it followed).
+ * A tighter turn about a centre nearer than the vertex brings the body back
+ * onto it, or onto the next face, within half a turn. The centre's speed is
+ * r v1 - b v2, so v2 = v1 r / (R + b); num and den in 16 um units. */
+static int16_t wf_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t lim) {
+  uint32_t den = (((uint32_t)s->prev_side_mm + p->blind_arc_mm) * 1000u + p->half_track_um) >> 4;
+  uint32_t arc = wf_udiv(((uint32_t)(uint16_t)p->step3_v1_mrad_s * p->wheel_radius_um) >> 4,
+                         (uint16_t)(den > 0xFFFFu ? 0xFFFFu : den));
+  return lim > 0 && (uint32_t)lim > arc ? (int16_t)arc : lim;
+}
+
+/* Step 3: the front guard heard something. front_and_rear == WF_NONE16:
+ * both side sonars silent, then the blind turn toward the wall ends until a
+ * side echo comes back. */
+static void wf_guard_heard(wf_state_t *s, const wf_params_t *p, uint16_t front_and_rear) {
+  s->rise_count = WF_GUARD_HOLD_TICKS + 1u;
+  if (p->blind_arc_mm && front_and_rear == WF_NONE16) s->flags2 |= WF_G_BLIND_HOLD;
+}
+
 /* Step 3, Eq. 8 (U3/U5 for the obstacle on the right, U4/U6 mirrored). */
 static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                            int16_t daz, const wf_goal_t *g, wf_output_t *out) {
@@ -1054,10 +1080,13 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
       return;
     }
     if (p->blind_v2_mrad_s) lim = (int16_t)p->blind_v2_mrad_s;
+    if (p->blind_arc_mm && s->prev_side_mm != WF_NONE16) lim = wf_blind_arc(s, p, lim);
   } else {
     s->turned_ddeg = 0;
     s->lost_ticks = 0;
+    s->flags2 = (uint8_t)(s->flags2 & ~WF_G_BLIND_HOLD);
   }
+  if (rear != WF_NONE16) s->prev_side_mm = rear; /* the blind arc's radius */
   e = wf_pd_case(p, f, r, &pair2);
   de = (s->flags & WF_F_E_PREV) && rear != WF_NONE16 ? e - s->e_prev_mm : 0;
   /* gains are rad/s per cm: v2 [mrad/s] = k * e_mm * 100 */
@@ -1082,6 +1111,8 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
      * a 32-bit one calls the library's division */
     int32_t blind = -(int32_t)(int16_t)(p->v2_limit_mrad_s / WF_BLIND_TURN_DIV);
     if (v2 < blind) v2 = blind;
+  } else if ((s->flags2 & WF_G_BLIND_HOLD) && v2 < 0) { /* both lost, guard heard */
+    v2 = 0; /* the next face, in the blind turn: no further in */
   }
   if (!right) v2 = -v2;
   s->e_prev_mm = (int16_t)e; /* |e| <= WF_FAR_MM for checked params */
@@ -1093,7 +1124,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
    * WF_GUARD_HOLD_TICKS after U1/U2 last heard it (their echo from a face
    * at a steep angle comes and goes; Eq. 8 between two echoes would turn
    * back into it). rise_count (Step 2's) counts the hold down. */
-  if (p->front_guard_mm && wf_front_close(s, in)) s->rise_count = WF_GUARD_HOLD_TICKS + 1u;
+  if (p->front_guard_mm && wf_front_close(s, in)) wf_guard_heard(s, p, front & rear);
   if (p->front_guard_mm && s->rise_count) {
     --s->rise_count;
     wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,

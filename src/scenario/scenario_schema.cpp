@@ -477,6 +477,11 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "Steps 1 and 4's drive on swing the heading +-scan_deg about the goal heading at "
         "step2_v2, so that the forward and side sonars see faces met obliquely; 0: off (the "
         "paper: straight on the heading)");
+  t.add("blind_arc", &C::blind_arc, number("m", closed(0.0, 1.0)),
+        "Step 3 with neither side sonar echoing (a convex vertex just passed): turn toward "
+        "the wall no tighter than a circle of radius last U5/U6 range + blind_arc (about the "
+        "vertex), and not at all once the front guard has heard something in that turn; 0: "
+        "off (the paper: v2_limit, or blind_v2)");
   t.rule("gate_margin < 0 or safe_D + gate_margin <= 4 m (the core's gate in uint16 mm)",
          [](const Checker& c, const std::string& k, const ControllerConfig& cc) {
            if (cc.gate_margin >= 0.0 && !(cc.safe_D + cc.gate_margin <= 4.0))

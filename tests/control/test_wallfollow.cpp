@@ -199,6 +199,7 @@ TEST_F(Core, Eq8DerivativeAndSaturation) {
 
 TEST_F(Core, Step3AngleGuardAndRearDropout) {
   p.v2_limit_mrad_s = 1000;
+  p.blind_arc_mm = 0;  // the paper's blind turn (the arc: below)
   const uint16_t az = to_follow();
   // Both far (case 1, right turn) but the front is 3 cm closer than the rear:
   // already pointing into the wall, so no further right turn.
@@ -223,6 +224,37 @@ TEST_F(Core, Step3AngleGuardAndRearDropout) {
   // Both lost (a vertex): Eq. 8 case 1, full turn toward the wall.
   o = step(input(az));
   EXPECT_EQ(o.v2_mrad_s, -1000);
+}
+
+// Both side sonars lost after following at 20 cm: the turn toward the wall
+// is the circle of radius 20 cm + blind_arc (outer wheel at step3_v1), not
+// v2_limit's tighter one; once the front guard hears something in that
+// turn, no turn toward the wall until a side sonar echoes again.
+TEST_F(Core, Step3BlindArcAndGuardHold) {
+  ASSERT_GT(p.blind_arc_mm, 0u);
+  ASSERT_GT(p.front_guard_mm, 0u);
+  const uint16_t az = to_follow();
+  wf_output_t o = step(input(az, kNo, kNo, cm(20), kNo, cm(20)));
+  EXPECT_EQ(o.v2_mrad_s, -p.v2_limit_mrad_s);  // far: saturated toward the wall
+  const double R = s.prev_side_mm / 1000.0 + p.blind_arc_mm / 1000.0;
+  const double arc = p.step3_v1_mrad_s * (p.wheel_radius_um / 1e6) / (R + p.half_track_um / 1e6);
+  o = step(input(az));
+  EXPECT_NEAR(o.v2_mrad_s, -arc, 2.0);
+  EXPECT_GT(o.v2_mrad_s, -p.v2_limit_mrad_s);
+  o = step(input(az, cm(8), kNo));  // the next face ahead: the guard's turn away
+  EXPECT_EQ(o.v1_mrad_s, 0);
+  EXPECT_GT(o.v2_mrad_s, 0);
+  for (int i = 0; i < 20 && o.v1_mrad_s == 0; ++i) o = step(input(az));
+  EXPECT_EQ(o.v1_mrad_s, p.step3_v1_mrad_s);
+  EXPECT_EQ(o.v2_mrad_s, 0);  // still blind: straight on, no turn back into it
+  o = step(input(az, kNo, kNo, cm(20), kNo, cm(20)));
+  EXPECT_EQ(o.v2_mrad_s, -p.v2_limit_mrad_s);  // echo again: Eq. 8
+  o = step(input(az));
+  EXPECT_LT(o.v2_mrad_s, 0);  // a new blind turn, without the hold
+  // 0: the paper's blind turn at v2_limit.
+  p.blind_arc_mm = 0;
+  o = step(input(az));
+  EXPECT_EQ(o.v2_mrad_s, -p.v2_limit_mrad_s);
 }
 
 TEST_F(Core, LeftSideIsTheMirrorImageAtTheWheels) {

@@ -78,6 +78,7 @@ void old_params_default(wf_params_t* p) {
   p->half_tick_q10 = 3318u;
   p->turn_v2_mrad_s = 400;
   p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
+  p->blind_arc_mm = WF_DEFAULT_BLIND_ARC_MM;
 }
 
 // wf_echo_for as it divided before (oracle).

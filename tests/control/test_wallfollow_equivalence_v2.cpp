@@ -105,6 +105,7 @@ wf_params_t random_params(Rng& g) {
   p.half_tick_q10 = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 1, 65535) : uni(g, 2000, 5000));
   p.turn_v2_mrad_s = static_cast<int16_t>(pick(g, 1, 10000));
   p.scan_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 900) : 0);
+  p.blind_arc_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 1000) : 0);
   return p;
 }
 

@@ -116,6 +116,14 @@ typedef struct {
                                  met at 35-55 deg, which reflect away from
                                  every sonar on a straight course);
                                  0 = off (paper: straight) */
+  uint16_t blind_arc_mm;      /* Step 3 with neither side sonar echoing (a
+                                 convex vertex just passed): |v2| at most the
+                                 yaw rate of a circle of radius last U5/U6
+                                 range + blind_arc_mm (about the vertex), and
+                                 no turn toward the wall once the front guard
+                                 heard something in that turn (the next face,
+                                 met at a steep angle); 0..1000, 0 = off
+                                 (paper: v2_limit / blind_v2) */
 } wf_params_t;
 
 /* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
@@ -227,6 +235,7 @@ typedef struct {
 #define WF_DEFAULT_MAX_HITS 8u
 #define WF_DEFAULT_FRONT_GUARD_MM 120u
 #define WF_DEFAULT_SCAN_DDEG 200u           /* +-20 deg */
+#define WF_DEFAULT_BLIND_ARC_MM 20u
 
 /* The core's memory between ticks. Opaque in spirit: only wf_* touch it.
  * Fixed size (no padding, host and AVR), no pointers. The first block is
@@ -236,7 +245,8 @@ typedef struct {
 typedef struct {
   uint8_t step;              /* WF_STEP_* */
   uint8_t flags;             /* internal WF_F_* bits (wallfollow.c) */
-  uint16_t prev_side_mm;     /* Step 2: previous raw U5/U6, 0xFFFF = no echo */
+  uint16_t prev_side_mm;     /* Step 2: previous raw U5/U6; Step 3: last
+                                U5/U6 range heard; 0xFFFF = no echo */
   uint16_t side_min_mm;      /* Step 2: filtered running minimum, 0xFFFF none */
   uint8_t rise_count;        /* Step 2: consecutive rises seen; Step 3:
                                  ticks the front guard's turn still holds */

@@ -305,6 +305,7 @@ void wf_params_default(wf_params_t *p) {
   p->half_tick_q10 = 3318u; /* pi * 33 mm / 32 ticks, * 1024 */
   p->turn_v2_mrad_s = 400;
   p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
+  p->blind_arc_mm = WF_DEFAULT_BLIND_ARC_MM;
 }
 
 /* ------------------------------------------------------------ checks */
@@ -322,7 +323,8 @@ static int wf_curve_check(const wf_curve_t *c) {
 static int wf_speed_ok(int16_t v, int16_t lo) { return v >= lo && v <= 10000; }
 
 static int wf_extra_check(const wf_params_t *p) {
-  if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u)
+  if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u ||
+      p->blind_arc_mm > 1000u)
     return WF_EPARAM_DISTANCE;
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
   if (p->goal != WF_GOAL_AREA && (p->goal != WF_GOAL_POINT || !WF_POINT_GOAL))
@@ -536,6 +538,7 @@ static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
 #define WF_G_SIDE 0x02u     /* Step 3 (point): the robot has left the H-T line */
 #define WF_G_SIDE_POS 0x04u /* ... to the side where (P-H) x (T-H) > 0 */
 #define WF_G_SCAN_R 0x08u   /* (later behaviour) the scan swings right */
+#define WF_G_BLIND_HOLD 0x10u /* (later behaviour) guard heard in a blind turn */
 
 static void wf_enter(wf_state_t *s, uint8_t step) {
   s->step = step;
@@ -547,7 +550,7 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
   s->e_prev_mm = 0;
   s->lost_ticks = 0;
   s->flags = (uint8_t)(s->flags & ~(WF_F_E_PREV | WF_F_DRIVE));
-  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS));
+  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD));
 }
 
 /* The smallest echo whose range (floor((10 echo + c/2) / c)) is >= mm:
@@ -891,10 +894,19 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
       return;
     }
     if (p->blind_v2_mrad_s) lim = (int16_t)p->blind_v2_mrad_s;
+    /* (later behaviour) the blind arc about the vertex */
+    if (p->blind_arc_mm && s->prev_side_mm != WF_NONE16) {
+      uint32_t den = (((uint32_t)s->prev_side_mm + p->blind_arc_mm) * 1000u + p->half_track_um) >> 4;
+      uint32_t arc = (((uint32_t)(uint16_t)p->step3_v1_mrad_s * p->wheel_radius_um) >> 4) /
+                     (den > 0xFFFFu ? 0xFFFFu : den);
+      if (lim > 0 && (uint32_t)lim > arc) lim = (int16_t)arc;
+    }
   } else {
     s->turned_ddeg = 0;
     s->lost_ticks = 0;
+    s->flags2 = (uint8_t)(s->flags2 & ~WF_G_BLIND_HOLD);
   }
+  if (rear != WF_NONE16) s->prev_side_mm = rear;
   e = wf_pd_case(p, f, r, &kp, &kd);
   de = (s->flags & WF_F_E_PREV) && rear != WF_NONE16 ? e - s->e_prev_mm : 0;
   /* gains are rad/s per cm: v2 [mrad/s] = k * e_mm * 100 */
@@ -915,6 +927,8 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
      * fix-up, so a negative limit divides as before) */
     int32_t blind = -(int32_t)p->v2_limit_mrad_s / WF_BLIND_TURN_DIV;
     if (v2 < blind) v2 = blind;
+  } else if ((s->flags2 & WF_G_BLIND_HOLD) && v2 < 0) {
+    v2 = 0;
   }
   if (!right) v2 = -v2;
   s->e_prev_mm = (int16_t)e; /* |e| <= WF_FAR_MM for checked params */
@@ -923,7 +937,10 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
   else
     s->flags = (uint8_t)(s->flags & ~WF_F_E_PREV);
   /* (later behaviour, as in the core: the front guard's turn holds) */
-  if (p->front_guard_mm && wf_front_close(s, in)) s->rise_count = WF_GUARD_HOLD_TICKS + 1u;
+  if (p->front_guard_mm && wf_front_close(s, in)) {
+    s->rise_count = WF_GUARD_HOLD_TICKS + 1u;
+    if (p->blind_arc_mm && front == WF_NONE16 && rear == WF_NONE16) s->flags2 |= WF_G_BLIND_HOLD;
+  }
   if (p->front_guard_mm && s->rise_count) {
     --s->rise_count;
     wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
