@@ -1086,7 +1086,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
     s->lost_ticks = 0;
     s->flags2 = (uint8_t)(s->flags2 & ~WF_G_BLIND_HOLD);
   }
-  if (rear != WF_NONE16) s->prev_side_mm = rear; /* the blind arc's radius */
+  if (p->blind_arc_mm && rear != WF_NONE16) s->prev_side_mm = rear; /* the arc radius */
   e = wf_pd_case(p, f, r, &pair2);
   de = (s->flags & WF_F_E_PREV) && rear != WF_NONE16 ? e - s->e_prev_mm : 0;
   /* gains are rad/s per cm: v2 [mrad/s] = k * e_mm * 100 */
