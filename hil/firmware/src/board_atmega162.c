@@ -73,9 +73,14 @@ static volatile uint32_t t3_base_us; /* us at the last compare interrupt */
                          "I"(bit));                                          \
   }                                                                          \
   void body(void)
+/* The source is unmasked with interrupts still on (one sbi: the USART
+ * control registers are in the bit-addressable I/O space), as the body's
+ * last statement. A cli here would hold every edge off for the whole
+ * epilogue (its register pops and reti); unmasked early, a byte already
+ * waiting enters at once, but only after this body is done with the ring,
+ * and each such entry consumes that byte, so the nesting is one deep. */
 #define NESTING_END(reg, bit) \
   do {                        \
-    cli();                    \
     reg |= (uint8_t)(1 << (bit)); \
   } while (0)
 #else
