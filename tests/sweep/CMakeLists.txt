@@ -30,7 +30,7 @@ endif()
 if(TARGET echorig)
   add_test(NAME sweep.report_in_chromium
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_in_chromium.sh $<TARGET_FILE:echorig>
-            ${CMAKE_CURRENT_SOURCE_DIR}/specs/small.yaml)
+            ${CMAKE_CURRENT_SOURCE_DIR}/specs/report.yaml)
   add_test(NAME sweep.parallel_recipe
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_recipe.sh $<TARGET_FILE:echorig>
             ${CMAKE_CURRENT_SOURCE_DIR}/specs/small.yaml)
