@@ -72,7 +72,7 @@ int main(void) {
   for (;;) {
     if (!(UCSR0A & (1u << RXC0))) continue;
     const uint8_t b = UDR0;
-    hil_frame_t f;
+    hil_frame_t f = {0}; /* the decoder fills it only for a whole frame */
     if (hil_decoder_feed(&g_dec, b, &f) != HIL_DEC_FRAME) continue;
     if (f.type == HIL_T_PARAMS) {
       uint8_t part = 0xFF;
