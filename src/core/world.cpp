@@ -151,6 +151,7 @@ struct World::Impl : public b2ContactListener {
   bool cone_rays(const SonarPose& sp, size_t sensor);
   double nearest_ray_range(const SonarPose& sp, size_t sensor);
   double one_target_range(const SonarPose& sp, size_t sensor);
+  double nearer_echo(double best, const Vec2& dir, const b2Vec2& normal, float fraction) const;
   const Vec2* turned_rays(size_t sensor, double angle);
   bool ends_finite(Vec2 origin) const;
   void update_compass();
@@ -726,14 +727,21 @@ double World::Impl::nearest_ray_range(const SonarPose& sp, size_t sensor) {
       if (targets[j].cast(p2, fraction, fraction, normal)) hit = true;
     }
     if (!hit) continue;
-    // Box2D normals are unit length; the ray meets the surface from outside.
-    const double cos_inc = std::fabs(dirs[k].x * static_cast<double>(normal.x) +
-                                     dirs[k].y * static_cast<double>(normal.y));
-    if (cos_inc < ray_min_cos) continue;
-    const double dist = static_cast<double>(fraction) * ray_reach;
-    if (best < 0.0 || dist < best) best = dist;
+    best = nearer_echo(best, dirs[k], normal, fraction);
   }
   return best;
+}
+
+// best, or this ray's range if it is nearer and the surface it met is
+// steep enough to echo back (Box2D normals are unit length; the ray meets
+// the surface from outside). best < 0: nothing heard yet.
+double World::Impl::nearer_echo(double best, const Vec2& dir, const b2Vec2& normal,
+                                float fraction) const {
+  const double cos_inc =
+      std::fabs(dir.x * static_cast<double>(normal.x) + dir.y * static_cast<double>(normal.y));
+  if (cos_inc < ray_min_cos) return best;
+  const double dist = static_cast<double>(fraction) * ray_reach;
+  return (best < 0.0 || dist < best) ? dist : best;
 }
 
 // nearest_ray_range for a world of one static fixture, in one pass over the
@@ -770,11 +778,7 @@ double World::Impl::one_target_range(const SonarPose& sp, size_t sensor) {
     float fraction = 1.0f;
     b2Vec2 normal(0.0f, 0.0f);
     if (!scan.cast(p2, fraction, fraction, normal)) continue;
-    const double cos_inc = std::fabs(dirs[k].x * static_cast<double>(normal.x) +
-                                     dirs[k].y * static_cast<double>(normal.y));
-    if (cos_inc < ray_min_cos) continue;
-    const double dist = static_cast<double>(fraction) * ray_reach;
-    if (best < 0.0 || dist < best) best = dist;
+    best = nearer_echo(best, dirs[k], normal, fraction);
   }
   return best;
 }
