@@ -198,6 +198,9 @@ struct ControllerConfig {
                                     // of last side range + blind_arc about the
                                     // vertex, none in once the front guard hears
                                     // something; 0: off (paper: v2_limit)
+  double guard_turn_deg = 45.0;     // deg: Step 3's front-guard turn on the spot goes
+                                    // on until the heading has turned this far since
+                                    // U1/U2 last heard the edge; 0: the tick hold alone
 };
 
 // ---------------------------------------------------------------- sim

@@ -381,7 +381,8 @@ static const wf_params_t wf_defaults WF_FLASH = {
     3318u,   /* half_tick_q10: pi * 33 mm / 32 ticks, * 1024 */
     400,     /* turn_v2 */
     WF_DEFAULT_SCAN_DDEG, /* scan_ddeg */
-    WF_DEFAULT_BLIND_ARC_MM /* blind_arc_mm */
+    WF_DEFAULT_BLIND_ARC_MM, /* blind_arc_mm */
+    WF_DEFAULT_GUARD_TURN_DDEG /* guard_turn_ddeg */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -431,7 +432,8 @@ int wf_params_check(const wf_params_t *p) {
   if (!p) return WF_EPARAM_GEOMETRY;
   if (p->wall_side != WF_SIDE_RIGHT && p->wall_side != WF_SIDE_LEFT)
     return WF_EPARAM_SIDE;
-  if (p->target_az_ddeg >= 3600u || p->leave_window_ddeg > 450u || p->scan_ddeg > 900u)
+  if (p->target_az_ddeg >= 3600u || p->leave_window_ddeg > 450u || p->scan_ddeg > 900u ||
+      p->guard_turn_ddeg > 1800u)
     return WF_EPARAM_AZIMUTH;
   if (p->echo_us_per_cm < 1u || p->echo_us_per_cm > 1000u) return WF_EPARAM_DISTANCE;
   if (p->safe_D_mm < 1u || p->safe_D_mm > 4000u) return WF_EPARAM_DISTANCE;
@@ -674,6 +676,7 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
   s->side_min_mm = WF_NONE16;
   s->e_prev_mm = 0;
   s->lost_ticks = 0;
+  s->guard_left_ddeg = 0;
   s->flags = (uint8_t)(s->flags & ~(WF_F_E_PREV | WF_F_DRIVE));
   s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD));
 }
@@ -1047,10 +1050,34 @@ static int16_t wf_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t l
 
 /* Step 3: the front guard heard something. front_and_rear == WF_NONE16:
  * both side sonars silent, then the blind turn toward the wall ends until a
- * side echo comes back. */
-static void wf_guard_heard(wf_state_t *s, const wf_params_t *p, uint16_t front_and_rear) {
+ * side echo comes back. The hold restarts: WF_GUARD_HOLD_TICKS ticks, and
+ * guard_turn_ddeg of turning from here when U1/U2's echo is shorter than
+ * the front side sonar's (something ahead nearer than the face beside; a
+ * wide beam also hears the followed face's own next vertex beside it, and
+ * the short hold is enough there). Echo times compare as ranges do. */
+static void wf_guard_heard(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                           uint16_t front_and_rear) {
+  const uint16_t *e = in->echo_us;
+  uint16_t ahead = e[WF_U1] < e[WF_U2] ? e[WF_U1] : e[WF_U2];
   s->rise_count = WF_GUARD_HOLD_TICKS + 1u;
+  if (ahead < e[p->wall_side == WF_SIDE_RIGHT ? WF_U3 : WF_U4])
+    s->guard_left_ddeg = p->guard_turn_ddeg;
   if (p->blind_arc_mm && front_and_rear == WF_NONE16) s->flags2 |= WF_G_BLIND_HOLD;
+}
+
+/* Step 3: the front guard's hold after this tick's turn daz; nonzero while
+ * the turn on the spot goes on. U1/U2 lose a face at their specular limit,
+ * with the face still 35-55 deg off the heading, where no beam hears it:
+ * a hold of a few ticks ended there, and Eq. 8 (its side sonars hearing
+ * the vertex or the room corner, not the face) turned back into it. */
+static int wf_guard_hold(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                         int16_t daz, uint16_t front_and_rear) {
+  uint16_t t = (uint16_t)(daz < 0 ? -daz : daz), left = s->guard_left_ddeg;
+  s->guard_left_ddeg = left > t ? (uint16_t)(left - t) : 0u;
+  if (wf_front_close(s, in)) wf_guard_heard(s, p, in, front_and_rear);
+  if (!s->rise_count && !s->guard_left_ddeg) return 0;
+  if (s->rise_count) --s->rise_count;
+  return 1;
 }
 
 /* Step 3, Eq. 8 (U3/U5 for the obstacle on the right, U4/U6 mirrored). */
@@ -1121,12 +1148,11 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
   else
     s->flags = (uint8_t)(s->flags & ~WF_F_E_PREV);
   /* An edge ahead: turn on the spot away first, and on for
-   * WF_GUARD_HOLD_TICKS after U1/U2 last heard it (their echo from a face
-   * at a steep angle comes and goes; Eq. 8 between two echoes would turn
-   * back into it). rise_count (Step 2's) counts the hold down. */
-  if (p->front_guard_mm && wf_front_close(s, in)) wf_guard_heard(s, p, front & rear);
-  if (p->front_guard_mm && s->rise_count) {
-    --s->rise_count;
+   * WF_GUARD_HOLD_TICKS and guard_turn_ddeg after U1/U2 last heard it
+   * (their echo from a face at a steep angle comes and goes; Eq. 8 between
+   * two echoes would turn back into it). rise_count (Step 2's) counts the
+   * ticks down. */
+  if (p->front_guard_mm && wf_guard_hold(s, p, in, daz, front & rear)) {
     wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
              (uint8_t)(WF_STEP_FOLLOW | WF_CENTRE), out);
   } else {

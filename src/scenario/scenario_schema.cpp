@@ -482,6 +482,11 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "the wall no tighter than a circle of radius last U5/U6 range + blind_arc (about the "
         "vertex), and not at all once the front guard has heard something in that turn; 0: "
         "off (the paper: v2_limit, or blind_v2)");
+  t.add("guard_turn_deg", &C::guard_turn_deg, number("deg", closed(0.0, 180.0)),
+        "Step 3: the front guard's turn on the spot goes on until the heading has turned "
+        "this far since U1/U2 last heard something within front_guard (and at least 8 "
+        "ticks), so that a face ahead that U1/U2 lose past their specular limit comes "
+        "within U3/U4's beam; 0: the 8-tick hold alone");
   t.rule("gate_margin < 0 or safe_D + gate_margin <= 4 m (the core's gate in uint16 mm)",
          [](const Checker& c, const std::string& k, const ControllerConfig& cc) {
            if (cc.gate_margin >= 0.0 && !(cc.safe_D + cc.gate_margin <= 4.0))

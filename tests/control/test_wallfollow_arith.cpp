@@ -79,6 +79,7 @@ void old_params_default(wf_params_t* p) {
   p->turn_v2_mrad_s = 400;
   p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
   p->blind_arc_mm = WF_DEFAULT_BLIND_ARC_MM;
+  p->guard_turn_ddeg = WF_DEFAULT_GUARD_TURN_DDEG;
 }
 
 // wf_echo_for as it divided before (oracle).

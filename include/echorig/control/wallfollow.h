@@ -124,6 +124,15 @@ typedef struct {
                                  heard something in that turn (the next face,
                                  met at a steep angle); 0..1000, 0 = off
                                  (paper: v2_limit / blind_v2) */
+  uint16_t guard_turn_ddeg;   /* Step 3: the front guard's turn on the spot
+                                 goes on until the heading has turned this
+                                 far since U1/U2 last heard something within
+                                 the guard (and at least WF_GUARD_HOLD_TICKS
+                                 ticks): a face ahead that U1/U2 lose past
+                                 their specular limit is then within U3/U4's
+                                 (the two beams leave the faces 35-55 deg
+                                 off the heading unheard); 0..1800, 0 = the
+                                 tick hold alone */
 } wf_params_t;
 
 /* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
@@ -236,6 +245,7 @@ typedef struct {
 #define WF_DEFAULT_FRONT_GUARD_MM 120u
 #define WF_DEFAULT_SCAN_DDEG 200u           /* +-20 deg */
 #define WF_DEFAULT_BLIND_ARC_MM 20u
+#define WF_DEFAULT_GUARD_TURN_DDEG 450u     /* 45 deg */
 
 /* The core's memory between ticks. Opaque in spirit: only wf_* touch it.
  * Fixed size (no padding, host and AVR), no pointers. The first block is
@@ -272,6 +282,10 @@ typedef struct {
   uint8_t flags2;            /* internal WF_G_* bits (wallfollow.c) */
   uint8_t hits;              /* HIT events so far */
   int16_t target_x_mm, target_y_mm; /* pose goals' target point (wf_init) */
+  uint16_t guard_left_ddeg;  /* Step 3: turn the front guard's hold still
+                                needs (guard_turn_ddeg) */
+  uint8_t spare[2];          /* keeps the struct free of padding (the
+                                equivalence tests compare every byte) */
 } wf_state_t;
 
 /* The paper's parameters (Table 1, section 5) and this project's defaults

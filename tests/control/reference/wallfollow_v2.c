@@ -306,6 +306,7 @@ void wf_params_default(wf_params_t *p) {
   p->turn_v2_mrad_s = 400;
   p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
   p->blind_arc_mm = WF_DEFAULT_BLIND_ARC_MM;
+  p->guard_turn_ddeg = WF_DEFAULT_GUARD_TURN_DDEG;
 }
 
 /* ------------------------------------------------------------ checks */
@@ -343,7 +344,8 @@ int wf_params_check(const wf_params_t *p) {
   if (!p) return WF_EPARAM_GEOMETRY;
   if (p->wall_side != WF_SIDE_RIGHT && p->wall_side != WF_SIDE_LEFT)
     return WF_EPARAM_SIDE;
-  if (p->target_az_ddeg >= 3600u || p->leave_window_ddeg > 450u || p->scan_ddeg > 900u)
+  if (p->target_az_ddeg >= 3600u || p->leave_window_ddeg > 450u || p->scan_ddeg > 900u ||
+      p->guard_turn_ddeg > 1800u) /* (later behaviour) */
     return WF_EPARAM_AZIMUTH;
   if (p->echo_us_per_cm < 1u || p->echo_us_per_cm > 1000u) return WF_EPARAM_DISTANCE;
   if (p->safe_D_mm < 1u || p->safe_D_mm > 4000u) return WF_EPARAM_DISTANCE;
@@ -549,6 +551,7 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
   s->side_min_mm = WF_NONE16;
   s->e_prev_mm = 0;
   s->lost_ticks = 0;
+  s->guard_left_ddeg = 0; /* (later behaviour) */
   s->flags = (uint8_t)(s->flags & ~(WF_F_E_PREV | WF_F_DRIVE));
   s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD));
 }
@@ -936,13 +939,22 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
     s->flags |= WF_F_E_PREV;
   else
     s->flags = (uint8_t)(s->flags & ~WF_F_E_PREV);
-  /* (later behaviour, as in the core: the front guard's turn holds) */
+  /* (later behaviour, as in the core: the front guard's turn holds, for
+   * ticks and, with something ahead nearer than the front side sonar's
+   * echo, for guard_turn_ddeg of turning) */
+  if (p->front_guard_mm) {
+    int32_t t = daz < 0 ? -(int32_t)daz : daz;
+    s->guard_left_ddeg = (uint16_t)(s->guard_left_ddeg > t ? s->guard_left_ddeg - t : 0);
+  }
   if (p->front_guard_mm && wf_front_close(s, in)) {
+    uint16_t u1 = in->echo_us[WF_U1], u2 = in->echo_us[WF_U2];
+    uint16_t side = in->echo_us[right ? WF_U3 : WF_U4];
     s->rise_count = WF_GUARD_HOLD_TICKS + 1u;
+    if ((u1 < u2 ? u1 : u2) < side) s->guard_left_ddeg = p->guard_turn_ddeg;
     if (p->blind_arc_mm && front == WF_NONE16 && rear == WF_NONE16) s->flags2 |= WF_G_BLIND_HOLD;
   }
-  if (p->front_guard_mm && s->rise_count) {
-    --s->rise_count;
+  if (p->front_guard_mm && (s->rise_count || s->guard_left_ddeg)) {
+    if (s->rise_count) --s->rise_count;
     wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
              (uint8_t)(WF_STEP_FOLLOW | WF_CENTRE), out);
   } else {
