@@ -233,6 +233,8 @@ TEST_F(Core, Step3AngleGuardAndRearDropout) {
 TEST_F(Core, Step3BlindArcAndGuardHold) {
   ASSERT_GT(p.blind_arc_mm, 0u);
   ASSERT_GT(p.front_guard_mm, 0u);
+  p.guard_turn_ddeg = 0;  // the tick hold (the heading stands still here)
+  wf_init(&s, &p);
   const uint16_t az = to_follow();
   wf_output_t o = step(input(az, kNo, kNo, cm(20), kNo, cm(20)));
   EXPECT_EQ(o.v2_mrad_s, -p.v2_limit_mrad_s);  // far: saturated toward the wall

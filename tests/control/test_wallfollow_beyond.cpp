@@ -212,6 +212,9 @@ TEST_F(Beyond, ChecksTheNewParameters) {
   wf_params_default(&p);
   p.turn_v2_mrad_s = 0;
   EXPECT_EQ(wf_params_check(&p), WF_EPARAM_SPEED);
+  wf_params_default(&p);
+  p.guard_turn_ddeg = 1801;
+  EXPECT_EQ(wf_params_check(&p), WF_EPARAM_AZIMUTH);
 }
 
 }  // namespace
@@ -235,8 +238,10 @@ TEST_F(Beyond, OneForwardSonarWithinTheFrontGuardIsAHit) {
 }
 
 // Step 3: the front guard's turn on the spot goes on for WF_GUARD_HOLD_TICKS
-// after U1/U2 fall silent (a steep face's echo comes and goes), then Eq. 8.
+// after U1/U2 fall silent (a steep face's echo comes and goes), then Eq. 8
+// (guard_turn 0: the tick hold alone).
 TEST_F(Beyond, FrontGuardTurnHoldsPastTheLastEcho) {
+  p.guard_turn_ddeg = 0;
   init();
   s.step = WF_STEP_FOLLOW;
   EXPECT_EQ(step(input(1800, cm(10), kNo)).v1_mrad_s, 0);
@@ -245,6 +250,47 @@ TEST_F(Beyond, FrontGuardTurnHoldsPastTheLastEcho) {
     EXPECT_EQ(o.v1_mrad_s, 0) << k;
     EXPECT_EQ(o.v2_mrad_s, p.turn_v2_mrad_s) << k;
   }
+  EXPECT_EQ(step(input(1800)).v1_mrad_s, p.step3_v1_mrad_s);
+}
+
+// Step 3: with something ahead nearer than the face beside (U3 silent here),
+// the guard's turn goes on until the heading has turned guard_turn_ddeg
+// since U1/U2 last heard it, past the tick hold; with U3 nearer than U1
+// (the followed face's own vertex heard beside) only the tick hold.
+TEST_F(Beyond, FrontGuardTurnGoesOnForGuardTurn) {
+  ASSERT_GT(p.guard_turn_ddeg, 23u * (WF_GUARD_HOLD_TICKS + 2u));
+  init();
+  s.step = WF_STEP_FOLLOW;
+  uint16_t az = 1800;
+  EXPECT_EQ(step(input(az, cm(10), kNo)).v1_mrad_s, 0);
+  int turned = 0, ticks = 0;
+  for (; ticks < 200; ++ticks) {
+    az = static_cast<uint16_t>(az - 23);  // 2.3 deg a tick, to the left
+    const wf_output_t o = step(input(az));
+    if (o.v1_mrad_s != 0) break;
+    EXPECT_EQ(o.v2_mrad_s, p.turn_v2_mrad_s) << ticks;
+    turned += 23;
+  }
+  EXPECT_GT(ticks, static_cast<int>(WF_GUARD_HOLD_TICKS));
+  EXPECT_GE(turned + 23, static_cast<int>(p.guard_turn_ddeg));  // turned this far, then Eq. 8
+  EXPECT_LT(turned, static_cast<int>(p.guard_turn_ddeg));
+  // the face beside nearer than the edge ahead: the tick hold alone
+  init();
+  s.step = WF_STEP_FOLLOW;
+  az = 1800;
+  EXPECT_EQ(step(input(az, cm(11), kNo, cm(10), cm(10))).v1_mrad_s, 0);
+  for (unsigned k = 0; k < WF_GUARD_HOLD_TICKS; ++k) {
+    az = static_cast<uint16_t>(az - 23);
+    EXPECT_EQ(step(input(az, kNo, kNo, cm(10), cm(10))).v1_mrad_s, 0) << k;
+  }
+  az = static_cast<uint16_t>(az - 23);
+  EXPECT_EQ(step(input(az, kNo, kNo, cm(10), cm(10))).v1_mrad_s, p.step3_v1_mrad_s);
+  // 0: the tick hold alone
+  p.guard_turn_ddeg = 0;
+  init();
+  s.step = WF_STEP_FOLLOW;
+  step(input(1800, cm(10), kNo));
+  for (unsigned k = 0; k < WF_GUARD_HOLD_TICKS; ++k) step(input(1800));
   EXPECT_EQ(step(input(1800)).v1_mrad_s, p.step3_v1_mrad_s);
 }
 
