@@ -253,10 +253,10 @@ static uint16_t wf_angle_add(uint16_t a, int16_t delta) {
  * For the point goal's dead reckoning and bearing; fixed point, no tables
  * (a table would need the AVR's program-memory reads). */
 
-/* sin(pi/2 z) for z in Q15 (0..32768), in Q14: the least-squares odd
+/* sin(pi/2 z) for z in Q15 (0..32768), in Q14, from z and z2 = (z z) >> 15
+ * (the caller has z2 for both of its arguments): the least-squares odd
  * polynomial z (A - z^2 (B - C z^2)), |error| < 1.7e-4 (0.01 deg). */
-static uint16_t wf_sin_quarter_q14(uint16_t z) {
-  uint16_t z2 = wf_mul_q15(z, z);
+static uint16_t wf_sin_quarter_q14(uint16_t z, uint16_t z2) {
   uint16_t t = (uint16_t)(10530u - wf_mul_q15(z2, 1187u));
   t = (uint16_t)(25730u - wf_mul_q15(z2, t));
   t = wf_mul_q15(z, t);
@@ -264,19 +264,23 @@ static uint16_t wf_sin_quarter_q14(uint16_t z) {
 }
 
 /* East (sin) and north (cos) components of azimuth az (ddeg, clockwise
- * from north), Q14. */
+ * from north), Q14. The cosine is the sine of w = 32768 - z, and
+ * (w w) >> 15 = 32768 - 2 z + ((z z) >> 15) exactly (2^30 and 2^16 z are
+ * multiples of 2^15; the value is 0..32768, so 16-bit wrapping is exact):
+ * one product for both squares. */
 static void wf_sincos(uint16_t az, int16_t *east, int16_t *north) {
   uint8_t q = 0;
-  uint16_t z, sn, cs;
+  uint16_t z, z2, sn, cs;
   uint32_t x;
   while (az >= 900u) {
     az = (uint16_t)(az - 900u);
     ++q;
   }
   x = wf_mul16(az, 37283u);
-  z = WF_BITS(x, 10); /* az * 32768 / 900 */
-  sn = wf_sin_quarter_q14(z);
-  cs = wf_sin_quarter_q14((uint16_t)(32768u - z));
+  z = WF_BITS(x, 10); /* az * 32768 / 900, below 32768 */
+  z2 = wf_mul_q15(z, z);
+  sn = wf_sin_quarter_q14(z, z2);
+  cs = wf_sin_quarter_q14((uint16_t)(32768u - z), (uint16_t)(32768u - 2u * z + z2));
   switch (q) {
     case 0: *east = (int16_t)sn; *north = (int16_t)cs; break;
     case 1: *east = (int16_t)cs; *north = (int16_t)-(int16_t)sn; break;
@@ -755,24 +759,36 @@ static int wf_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_
 /* ------------------------------------------------------------ point goal */
 
 /* x / 1024 truncated toward zero (no implementation-defined shift of a
- * negative number), clamped to +-WF_POINT_MAX_MM. */
+ * negative number), clamped to +-WF_POINT_MAX_MM. Below the clamp |x| <
+ * 2^24, so |x| >> 10 is bytes 1-2 of |x| shifted by 2 (WF_BITS would shift
+ * the empty top byte too). */
+#if (WF_POINT_MAX_MM + 1L) * 1024L > 0x1000000L
+#error "wf_q10_mm assumes (WF_POINT_MAX_MM + 1) << 10 <= 2^24"
+#endif
 WF_NOINLINE
 static int16_t wf_q10_mm(int32_t x) {
   uint32_t u = x >= 0 ? (uint32_t)x : 0u - (uint32_t)x;
   uint16_t m = u >= ((uint32_t)WF_POINT_MAX_MM + 1u) << 10 ? (uint16_t)WF_POINT_MAX_MM
-                                                           : WF_BITS(u, 10);
+                                                           : (uint16_t)((uint16_t)(u >> 8) >> 2);
   return x >= 0 ? (int16_t)m : (int16_t)-(int16_t)m;
 }
 
-/* acc + ds * ((h * c + 8192) >> 14) (an arithmetic shift), |ds| < 2^14,
- * |c| <= 16384, wrapping as int32 addition does on every target: on the
- * magnitudes with 16x16-bit products; a negative h c rounds as
- * (8192 - |h c|) >> 14 = -((|h c| + 8191) >> 14). */
+/* acc + ds * ((h * c + 8192) >> 14) (an arithmetic shift), ds = +-ads,
+ * 1 <= ads < 2^14 (neg: ds < 0), |c| <= 16384, wrapping as int32 addition
+ * does on every target: on the magnitudes with 16x16-bit products; a
+ * negative h c rounds as (8192 - |h c|) >> 14 = -((|h c| + 8191) >> 14).
+ * A tick's travel is a few half ticks: then ads * step by additions (a
+ * product costs more). */
 WF_NOINLINE
-static int32_t wf_pose_add(int32_t acc, int16_t ds, uint16_t h, int16_t c) {
+static int32_t wf_pose_add(int32_t acc, uint16_t ads, uint8_t neg, uint16_t h, int16_t c) {
   uint32_t x = wf_mul16(h, (uint16_t)(c < 0 ? -c : c)) + (c < 0 ? 8191u : 8192u);
-  uint32_t d = wf_mul16((uint16_t)(ds < 0 ? -ds : ds), WF_BITS(x, 14));
-  if ((c < 0) != (ds < 0)) return (int32_t)((uint32_t)acc - d);
+  uint16_t step = WF_BITS(x, 14);
+  uint32_t d = step;
+  if (ads > 3u)
+    d = wf_mul16(ads, step);
+  else if (ads > 1u)
+    d += ads > 2u ? (uint32_t)step + step : step;
+  if ((c < 0) != neg) return (int32_t)((uint32_t)acc - d);
   return (int32_t)((uint32_t)acc + d);
 }
 
@@ -780,49 +796,75 @@ static int32_t wf_pose_add(int32_t acc, int16_t ds, uint16_t h, int16_t c) {
  * since the last tick is the mean of the two wheels' encoder increments
  * (ds half ticks), along the compass heading halfway between the last and
  * this tick's azimuth. x += ds * round(half_tick * sin); y with cos. The
- * counts wrap at 16 bits (a tick's increment must stay within +-32767). */
+ * counts wrap at 16 bits (a tick's increment must stay within +-32767).
+ * ds = dl + dr clamped to +-16383; increments within +-8191 need no clamp
+ * and add in 16 bits. */
 static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                            int16_t daz) {
   int16_t l = (int16_t)(uint16_t)in->left_ticks, r = (int16_t)(uint16_t)in->right_ticks;
-  int16_t e, n;
-  int32_t ds;
+  int16_t e, n, dl, dr, ds;
+  uint16_t ads;
+  uint8_t neg;
   if (!(s->flags2 & WF_G_ENC)) {
     s->enc_l = l;
     s->enc_r = r;
     s->flags2 |= WF_G_ENC;
     return;
   }
-  ds = (int32_t)(int16_t)(uint16_t)((uint16_t)l - (uint16_t)s->enc_l) +
-       (int32_t)(int16_t)(uint16_t)((uint16_t)r - (uint16_t)s->enc_r);
+  dl = (int16_t)(uint16_t)((uint16_t)l - (uint16_t)s->enc_l);
+  dr = (int16_t)(uint16_t)((uint16_t)r - (uint16_t)s->enc_r);
   s->enc_l = l;
   s->enc_r = r;
+  if ((uint16_t)((uint16_t)dl + 8191u) <= 16382u && (uint16_t)((uint16_t)dr + 8191u) <= 16382u)
+    ds = (int16_t)(dl + dr);
+  else
+    ds = (int16_t)wf_clamp32((int32_t)dl + dr, -16383, 16383);
   if (ds == 0) return;
-  ds = wf_clamp32(ds, -16383, 16383);
+  neg = ds < 0;
+  ads = (uint16_t)(neg ? -ds : ds);
   wf_sincos(wf_angle_add(in->azimuth_ddeg, (int16_t)(-(daz / 2))), &e, &n);
-  s->x_q10 = wf_pose_add(s->x_q10, (int16_t)ds, p->half_tick_q10, e);
-  s->y_q10 = wf_pose_add(s->y_q10, (int16_t)ds, p->half_tick_q10, n);
+  s->x_q10 = wf_pose_add(s->x_q10, ads, neg, p->half_tick_q10, e);
+  s->y_q10 = wf_pose_add(s->y_q10, ads, neg, p->half_tick_q10, n);
 }
 
 /* The point goal's view of one tick, computed once by wf_step after the
- * pose update: the estimated position (mm), the target minus it and its
- * squared length. */
+ * pose update: the estimated position (mm) and the target minus it; its
+ * squared length (wf_goal_d2) and bearing (wf_goal_bearing) once asked for. */
 typedef struct {
   int16_t x_mm, y_mm;
-  int16_t dx, dy; /* |.| < 2 WF_POINT_MAX_MM */
-  uint32_t d2;
+  int16_t dx, dy;   /* |.| < 2 WF_POINT_MAX_MM */
+  uint32_t d2_memo; /* dx^2 + dy^2 once asked for, else WF_NONE32 */
   uint16_t bearing; /* of (dx, dy) once asked for (wf_goal_bearing), else WF_NONE16 */
 } wf_goal_t;
+#define WF_NONE32 0xFFFFFFFFu /* above every dx^2 + dy^2 (< 2^31) */
 
 static void wf_to_target(const wf_state_t *s, wf_goal_t *g) {
-  uint16_t ax, ay;
   g->x_mm = wf_q10_mm(s->x_q10);
   g->y_mm = wf_q10_mm(s->y_q10);
   g->dx = (int16_t)(s->target_x_mm - g->x_mm);
   g->dy = (int16_t)(s->target_y_mm - g->y_mm);
-  ax = (uint16_t)(g->dx < 0 ? -g->dx : g->dx);
-  ay = (uint16_t)(g->dy < 0 ? -g->dy : g->dy);
-  g->d2 = wf_mul16(ax, ax) + wf_mul16(ay, ay);
+  g->d2_memo = WF_NONE32;
   g->bearing = WF_NONE16;
+}
+
+/* |dx| and |dy| both at most m: otherwise dx^2 + dy^2 > m^2, so a
+ * comparison of the squared distance with m^2 needs no products. */
+static int wf_goal_within(const wf_goal_t *g, uint16_t m) {
+  return (uint16_t)(g->dx < 0 ? -g->dx : g->dx) <= m &&
+         (uint16_t)(g->dy < 0 ? -g->dy : g->dy) <= m;
+}
+
+/* |T - P|^2 of g, computed at most once a tick and only by the rules that
+ * compare it (the others ask wf_goal_within first). g always points at
+ * wf_step's own, non-const wf_goal_t, so the cast is well defined. */
+static uint32_t wf_goal_d2(const wf_goal_t *g) {
+  wf_goal_t *m = (wf_goal_t *)(uintptr_t)g;
+  if (m->d2_memo == WF_NONE32) {
+    uint16_t ax = (uint16_t)(g->dx < 0 ? -g->dx : g->dx);
+    uint16_t ay = (uint16_t)(g->dy < 0 ? -g->dy : g->dy);
+    m->d2_memo = wf_mul16(ax, ax) + wf_mul16(ay, ay);
+  }
+  return m->d2_memo;
 }
 
 /* The bearing of (g->dx, g->dy), computed at most once a tick (Step 4's
@@ -872,10 +914,11 @@ static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
   }
   v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
                   -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
-  if (g->d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM) {
+  if (!wf_goal_within(g, WF_PF_RAMP_MM - 1) ||
+      wf_goal_d2(g) >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM) {
     if (p->scan_ddeg) v2 = wf_scan_v2(s, p, in, err, (int16_t)v2); /* none near the point */
   } else if (u > lo) {
-    uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)g->d2 >> 2));
+    uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)wf_goal_d2(g) >> 2));
     u = lo + (int32_t)WF_BITS(x, 14);
   }
   wf_drive(s, p, u, v2, (uint8_t)(step | WF_CENTRE), out);
@@ -893,7 +936,7 @@ static int wf_hit(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g,
     return 0;
   }
   if (WF_HAS_POSE(p)) {
-    s->hit_d2 = g->d2;
+    s->hit_d2 = wf_goal_d2(g);
     s->hit_x_mm = g->x_mm;
     s->hit_y_mm = g->y_mm;
   }
@@ -921,7 +964,7 @@ static int wf_line_met(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g) 
   if ((s->flags2 & WF_G_SIDE_POS) ? a > b : a < b) return 0;
   /* the line goal's T is WF_LINE_FAR_MM away: 1/64 of |T - H|^2 is about
    * 0.1 m closer there (the point goal's 1/16: 3 % of the way) */
-  return g->d2 < s->hit_d2 - (WF_IS_POINT(p) ? s->hit_d2 >> 4 : s->hit_d2 >> 6);
+  return wf_goal_d2(g) < s->hit_d2 - (WF_IS_POINT(p) ? s->hit_d2 >> 4 : s->hit_d2 >> 6);
 }
 
 /* Straight drive toward target_az with the compass heading hold (Step 1 and
@@ -1187,7 +1230,9 @@ void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_outpu
   if (WF_HAS_POSE(p)) {
     wf_pose_update(s, p, in, daz);
     wf_to_target(s, &g);
-    if (WF_IS_POINT(p) && wf_arrived(s, p, g.d2, out)) return;
+    if (WF_IS_POINT(p) && wf_goal_within(&g, p->tolerance_mm) &&
+        wf_arrived(s, p, wf_goal_d2(&g), out))
+      return;
   }
   switch (s->step) {
     case WF_STEP_TO_TARGET:

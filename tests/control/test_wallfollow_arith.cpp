@@ -2,10 +2,12 @@
 // replaced (kept here as oracles): the defaults image in program memory
 // against the field-by-field defaults, wf_init's divisions through
 // wf_udiv's short path against the plain divisions, Eq. 8's term with its
-// 16-bit path against the two partial products, over the whole valid
+// 16-bit path against the two partial products, the dead reckoning's sine,
+// position and travel against their plain forms, over the whole valid
 // domain or random and edge values.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -188,3 +190,104 @@ TEST(WallfollowArith, InitDerivesTheOracleValues) {
     ASSERT_EQ(k < 26000u ? k : 0u, s.k2br_q12) << p.half_track_um << " " << p.wheel_radius_um;
   }
 }
+
+namespace {
+
+// The dead reckoning's sine and cosine as they were computed before the
+// cosine's square came from the sine's (oracle): each polynomial with its
+// own square.
+uint16_t old_mul_q15(uint16_t a, uint16_t b) {
+  return static_cast<uint16_t>((static_cast<uint32_t>(a) * b) >> 15);
+}
+uint16_t old_sin_quarter_q14(uint16_t z) {
+  const uint16_t z2 = old_mul_q15(z, z);
+  auto t = static_cast<uint16_t>(10530u - old_mul_q15(z2, 1187u));
+  t = static_cast<uint16_t>(25730u - old_mul_q15(z2, t));
+  t = old_mul_q15(z, t);
+  return t > 16384u ? 16384u : t;
+}
+void old_sincos(uint16_t az, int16_t* east, int16_t* north) {
+  const int q = az / 900;
+  const auto a = static_cast<uint16_t>(az % 900);
+  const auto z = static_cast<uint16_t>((static_cast<uint32_t>(a) * 37283u) >> 10);
+  const auto sn = static_cast<int16_t>(old_sin_quarter_q14(z));
+  const auto cs = static_cast<int16_t>(old_sin_quarter_q14(static_cast<uint16_t>(32768u - z)));
+  const int16_t e[4] = {sn, cs, static_cast<int16_t>(-sn), static_cast<int16_t>(-cs)};
+  const int16_t n[4] = {cs, static_cast<int16_t>(-sn), static_cast<int16_t>(-cs), sn};
+  *east = e[q];
+  *north = n[q];
+}
+
+// Every azimuth: the same components as with two squares, and within the
+// polynomial's 1.7e-4 of the true sine and cosine.
+TEST(WallfollowArith, SinCosEqualsTheTwoSquareFormOnEveryAzimuth) {
+  for (uint16_t az = 0; az < 3600; ++az) {
+    int16_t e = 0, n = 0, oe = 0, on = 0;
+    wf_arith_sincos(az, &e, &n);
+    old_sincos(az, &oe, &on);
+    ASSERT_EQ(oe, e) << "az " << az;
+    ASSERT_EQ(on, n) << "az " << az;
+    const double rad = az * 3.14159265358979323846 / 1800.0;
+    ASSERT_NEAR(std::sin(rad), e / 16384.0, 1.7e-4 + 0.5 / 16384) << "az " << az;
+    ASSERT_NEAR(std::cos(rad), n / 16384.0, 1.7e-4 + 0.5 / 16384) << "az " << az;
+  }
+}
+
+// x / 1024 truncated toward zero, clamped to +-WF_POINT_MAX_MM (oracle),
+// for every x around the clamp and zero and a random sample elsewhere.
+int16_t old_q10_mm(int32_t x) {
+  const int64_t q = static_cast<int64_t>(x) / 1024;  // C++: truncates toward zero
+  if (q > WF_POINT_MAX_MM) return WF_POINT_MAX_MM;
+  if (q < -WF_POINT_MAX_MM) return -WF_POINT_MAX_MM;
+  return static_cast<int16_t>(q);
+}
+TEST(WallfollowArith, Q10MmEqualsTheTruncatedQuotient) {
+  const int32_t edge = (WF_POINT_MAX_MM + 1) * 1024;
+  for (int32_t x = -edge - 4096; x <= edge + 4096; ++x)
+    ASSERT_EQ(old_q10_mm(x), wf_arith_q10_mm(x)) << x;
+  Rng g(21);
+  for (int i = 0; i < 1000000; ++i) {
+    const auto x = static_cast<int32_t>(uni(g, 0, 0xFFFFFFFFu));
+    ASSERT_EQ(old_q10_mm(x), wf_arith_q10_mm(x)) << x;
+  }
+  for (int32_t x : {INT32_MIN, INT32_MIN + 1, INT32_MAX, INT32_MAX - 1})
+    ASSERT_EQ(old_q10_mm(x), wf_arith_q10_mm(x)) << x;
+}
+
+// acc + ds * ((h c + 8192) >> 14) with an arithmetic shift, wrapping as
+// int32 (oracle, in 64 bits).
+int32_t old_pose_add(int32_t acc, int16_t ds, uint16_t h, int16_t c) {
+  const int64_t hc = static_cast<int64_t>(h) * c + 8192;
+  const int64_t step = hc >= 0 ? hc / 16384 : -((-hc + 16383) / 16384);  // floor
+  const int64_t sum = static_cast<int64_t>(acc) + ds * step;
+  return static_cast<int32_t>(static_cast<uint32_t>(static_cast<uint64_t>(sum)));
+}
+// Every component c with the small travels a tick has (1-8 half ticks,
+// both signs) and the product path's edges, for the default and extreme
+// half ticks; then random operands over the whole domain.
+TEST(WallfollowArith, PoseAddEqualsTheRoundedProduct) {
+  for (uint16_t h : {uint16_t{3318}, uint16_t{1}, uint16_t{65535}}) {
+    for (int c = -16384; c <= 16384; ++c) {
+      for (int ds : {1, 2, 3, 4, 5, 8, 16383, -1, -2, -3, -4, -5, -8, -16383}) {
+        const int32_t acc = c * 977 - 123456;
+        const auto ads = static_cast<uint16_t>(ds < 0 ? -ds : ds);
+        ASSERT_EQ(old_pose_add(acc, static_cast<int16_t>(ds), h, static_cast<int16_t>(c)),
+                  wf_arith_pose_add(acc, ads, ds < 0, h, static_cast<int16_t>(c)))
+            << "h " << h << " c " << c << " ds " << ds;
+      }
+    }
+  }
+  Rng g(34);
+  for (int i = 0; i < 2000000; ++i) {
+    const auto acc = static_cast<int32_t>(uni(g, 0, 0xFFFFFFFFu));
+    const auto ads = static_cast<uint16_t>(uni(g, 1, 16383));
+    const bool neg = uni(g, 0, 1) != 0;
+    const auto h = static_cast<uint16_t>(uni(g, 0, 65535));
+    const auto c = static_cast<int16_t>(static_cast<int32_t>(uni(g, 0, 32768)) - 16384);
+    const auto ds = static_cast<int16_t>(neg ? -ads : ads);
+    ASSERT_EQ(old_pose_add(acc, ds, h, c), wf_arith_pose_add(acc, ads, neg, h, c))
+        << acc << " " << ds << " " << h << " " << c;
+  }
+}
+
+}  // namespace
