@@ -39,6 +39,20 @@
 #define WF_NOINLINE
 #endif
 
+/* Constant tables live in program memory: on the ATmega162 a const table
+ * without PROGMEM would be copied to RAM at start-up, and it is read with
+ * the program-memory load (LPM). */
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#define WF_FLASH PROGMEM
+#define WF_FLASH_BYTE(a) pgm_read_byte(a)
+#define WF_FLASH_WORD(a) pgm_read_word(a)
+#else
+#define WF_FLASH
+#define WF_FLASH_BYTE(a) (*(a))
+#define WF_FLASH_WORD(a) (*(a))
+#endif
+
 /* ------------------------------------------------------------ integer math */
 
 /* Not inlined: called from many places, a call is smaller than a 32-bit
@@ -110,13 +124,6 @@ static uint32_t wf_mul16(uint16_t a, uint16_t b) {
 #define WF_BITS(x, s)                                              \
   ((uint16_t)((uint16_t)((uint16_t)((x) >> 16) << (16 - (s))) |    \
               (uint8_t)((uint8_t)((x) >> 8) >> ((s) - 8))))
-
-/* (uint16_t)((a * b) >> 15): a Q15 product (inlined into its one caller,
- * the sine polynomial: a call each would cost a fifth of the product). */
-static uint16_t wf_mul_q15(uint16_t a, uint16_t b) {
-  uint32_t x = wf_mul16(a, b);
-  return WF_BITS(x, 15);
-}
 
 /* Rounded divisions (to nearest, halves away from zero, as
  * (num + den / 2) / den for num >= 0 and -((-num + den / 2) / den) below 0)
@@ -250,37 +257,58 @@ static uint16_t wf_angle_add(uint16_t a, int16_t delta) {
 }
 
 /* ------------------------------------------------------------ trigonometry
- * For the point goal's dead reckoning and bearing; fixed point, no tables
- * (a table would need the AVR's program-memory reads). */
+ * For the point goal's dead reckoning and bearing; fixed point. */
 
-/* sin(pi/2 z) for z in Q15 (0..32768), in Q14, from z and z2 = (z z) >> 15
- * (the caller has z2 for both of its arguments): the least-squares odd
- * polynomial z (A - z^2 (B - C z^2)), |error| < 1.7e-4 (0.01 deg). */
-static uint16_t wf_sin_quarter_q14(uint16_t z, uint16_t z2) {
-  uint16_t t = (uint16_t)(10530u - wf_mul_q15(z2, 1187u));
-  t = (uint16_t)(25730u - wf_mul_q15(z2, t));
-  t = wf_mul_q15(z, t);
-  return t > 16384u ? 16384u : t;
+/* round(16384 sin(0.8 k deg)), k = 0..113: a quarter wave with knots
+ * 8 ddeg apart (a power of two: the knot and the fraction are shifts),
+ * one knot past 90 deg for the interpolation up to it. */
+static const uint16_t wf_sin_knots[114] WF_FLASH = {
+    0u,     229u,   457u,   686u,   915u,   1143u,  1371u,  1599u,  1826u,  2053u,
+    2280u,  2507u,  2732u,  2958u,  3182u,  3406u,  3630u,  3853u,  4075u,  4296u,
+    4516u,  4735u,  4954u,  5172u,  5388u,  5604u,  5818u,  6031u,  6243u,  6454u,
+    6664u,  6872u,  7079u,  7285u,  7489u,  7692u,  7893u,  8093u,  8291u,  8487u,
+    8682u,  8875u,  9067u,  9256u,  9444u,  9630u,  9814u,  9997u,  10177u, 10355u,
+    10531u, 10706u, 10878u, 11048u, 11216u, 11381u, 11545u, 11706u, 11865u, 12021u,
+    12176u, 12328u, 12477u, 12624u, 12769u, 12911u, 13050u, 13187u, 13322u, 13454u,
+    13583u, 13710u, 13833u, 13955u, 14073u, 14189u, 14302u, 14412u, 14520u, 14624u,
+    14726u, 14825u, 14921u, 15014u, 15104u, 15191u, 15275u, 15356u, 15435u, 15510u,
+    15582u, 15651u, 15717u, 15780u, 15840u, 15897u, 15951u, 16002u, 16049u, 16094u,
+    16135u, 16173u, 16208u, 16240u, 16269u, 16294u, 16317u, 16336u, 16352u, 16364u,
+    16374u, 16380u, 16384u, 16384u};
+
+/* The value between knot k[0] and k[1] (in program memory, k[1] - k[0] in
+ * 0..255) at the fraction f / 256, rounded half up: k[0] +
+ * ((k[1] - k[0]) f + 128) >> 8, an 8x8-bit product below 2^16 whose high
+ * byte is the shift. */
+static uint16_t wf_knot_lerp(const uint16_t *k, uint8_t f) {
+  uint16_t lo = WF_FLASH_WORD(k);
+  uint8_t d = (uint8_t)(WF_FLASH_WORD(k + 1) - lo);
+  uint16_t x = (uint16_t)((uint16_t)((uint16_t)d * f) + 128u);
+  return (uint16_t)(lo + (uint16_t)(x >> 8u));
+}
+
+/* sin(a ddeg) in Q14 for 0 <= a <= 900: linear between the two knots
+ * around a (the step 0..229: the knots rise), the fraction (a & 7) / 8
+ * = ((a & 7) << 5) / 256; |error| < 7.2e-5 (0.004 deg). The knot a >> 3
+ * is at byte offset (a >> 2) & ~1: two shifts instead of a three-bit
+ * shift loop. Not inlined: two calls are smaller than two copies. */
+WF_NOINLINE static uint16_t wf_sin_ddeg(uint16_t a) {
+  return wf_knot_lerp(
+      (const uint16_t *)(const void *)((const uint8_t *)wf_sin_knots + ((a >> 2) & 0xFFFEu)),
+      (uint8_t)((uint8_t)a << 5));
 }
 
 /* East (sin) and north (cos) components of azimuth az (ddeg, clockwise
- * from north), Q14. The cosine is the sine of w = 32768 - z, and
- * (w w) >> 15 = 32768 - 2 z + ((z z) >> 15) exactly (2^30 and 2^16 z are
- * multiples of 2^15; the value is 0..32768, so 16-bit wrapping is exact):
- * one product for both squares. */
+ * from north, 0..3599), Q14; the cosine is the sine of 90 deg - a. */
 static void wf_sincos(uint16_t az, int16_t *east, int16_t *north) {
   uint8_t q = 0;
-  uint16_t z, z2, sn, cs;
-  uint32_t x;
+  uint16_t sn, cs;
   while (az >= 900u) {
     az = (uint16_t)(az - 900u);
     ++q;
   }
-  x = wf_mul16(az, 37283u);
-  z = WF_BITS(x, 10); /* az * 32768 / 900, below 32768 */
-  z2 = wf_mul_q15(z, z);
-  sn = wf_sin_quarter_q14(z, z2);
-  cs = wf_sin_quarter_q14((uint16_t)(32768u - z), (uint16_t)(32768u - 2u * z + z2));
+  sn = wf_sin_ddeg(az);
+  cs = wf_sin_ddeg((uint16_t)(900u - az));
   switch (q) {
     case 0: *east = (int16_t)sn; *north = (int16_t)cs; break;
     case 1: *east = (int16_t)cs; *north = (int16_t)-(int16_t)sn; break;
@@ -308,23 +336,31 @@ static uint16_t wf_ratio_q14(uint16_t mn, uint16_t mx) {
   return q;
 }
 
+/* round(8 atan(j / 32)) in ddeg (Q3), j = 0..33: knots 1/32 apart in the
+ * octant's ratio (steps 0..143), one past 45 deg for the interpolation up
+ * to it. */
+static const uint16_t wf_atan_knots[34] WF_FLASH = {
+    0u,    143u,  286u,  428u,  570u,  710u,  850u,  987u,  1123u, 1257u,
+    1388u, 1518u, 1644u, 1769u, 1890u, 2009u, 2125u, 2238u, 2349u, 2456u,
+    2560u, 2662u, 2761u, 2857u, 2950u, 3040u, 3128u, 3212u, 3295u, 3375u,
+    3452u, 3527u, 3600u, 3671u};
+
+/* atan(t / 2^14) in ddeg, rounded, for 0 <= t <= 16384: linear between
+ * the two knots around t (knot t >> 9, fraction ((t >> 1) & 255) / 256) in
+ * Q3 ddeg (error < 0.17 ddeg), then rounded to ddeg. */
+static uint16_t wf_atan_ddeg(uint16_t t) {
+  uint16_t q3 = wf_knot_lerp(wf_atan_knots + (uint8_t)(t >> 9), (uint8_t)(t >> 1));
+  return (uint16_t)((uint16_t)(q3 + 4u) >> 3);
+}
+
 /* Azimuth (ddeg, clockwise from north) of the vector (east dx, north dy),
- * |dx|, |dy| <= 32767, not both 0. atan on the octant's ratio t in [0, 1]:
- * pi/4 t + t (1 - t)(0.2447 + 0.0663 t), |error| < 0.09 deg; one division. */
+ * |dx|, |dy| <= 32767, not both 0: atan of the octant's ratio t in [0, 1]
+ * (floored to Q14, one division), |error| < 0.62 ddeg with the rounding. */
 static uint16_t wf_bearing(int16_t dx, int16_t dy) {
   uint16_t ax = (uint16_t)(dx < 0 ? -dx : dx), ay = (uint16_t)(dy < 0 ? -dy : dy);
-  uint16_t mn = ax < ay ? ax : ay, mx = ax < ay ? ay : ax, t, u, w, a;
-  uint32_t x;
+  uint16_t mn = ax < ay ? ax : ay, mx = ax < ay ? ay : ax, a;
   if (mx == 0u) return 0;
-  t = wf_ratio_q14(mn, mx); /* Q14, 0..16384 */
-  x = wf_mul16(t, (uint16_t)(16384u - t));
-  u = WF_BITS(x, 14); /* t (1 - t) */
-  x = wf_mul16(2431u, t);
-  w = (uint16_t)(8973u + WF_BITS(x, 14)); /* Q6 ddeg */
-  x = wf_mul16(450u, t) + 8192u;
-  a = WF_BITS(x, 14);
-  x = wf_mul16(u, w) + 524288u;
-  a = (uint16_t)(a + (uint16_t)((uint16_t)(x >> 16) >> 4));
+  a = wf_atan_ddeg(wf_ratio_q14(mn, mx));
   if (ax > ay) a = (uint16_t)(900u - a);
   if (dy < 0) a = (uint16_t)(1800u - a);
   if (dx < 0) a = (uint16_t)(3600u - a);
@@ -333,18 +369,8 @@ static uint16_t wf_bearing(int16_t dx, int16_t dy) {
 
 /* ------------------------------------------------------------ defaults */
 
-/* The defaults as one image in program memory, copied byte by byte: on the
- * ATmega162 a table costs its own size in flash (a const table without
- * PROGMEM would be copied to RAM at start-up), field-by-field stores cost
- * several times that. */
-#if defined(__AVR__)
-#include <avr/pgmspace.h>
-#define WF_FLASH PROGMEM
-#define WF_FLASH_BYTE(a) pgm_read_byte(a)
-#else
-#define WF_FLASH
-#define WF_FLASH_BYTE(a) (*(a))
-#endif
+/* The defaults as one image in program memory (WF_FLASH), copied byte by
+ * byte: field-by-field stores cost several times its size in flash. */
 
 /* The servo curves are the inverse of the default Parallax-style curves of
  * src/core (default_left/right_servo_curve) as to_core_params() builds it:
@@ -829,21 +855,19 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
 
 /* The point goal's view of one tick, computed once by wf_step after the
  * pose update: the estimated position (mm) and the target minus it; its
- * squared length (wf_goal_d2) and bearing (wf_goal_bearing) once asked for. */
+ * bearing once asked for (wf_goal_bearing) and its squared length where a
+ * rule compares it (wf_goal_d2). */
 typedef struct {
   int16_t x_mm, y_mm;
-  int16_t dx, dy;   /* |.| < 2 WF_POINT_MAX_MM */
-  uint32_t d2_memo; /* dx^2 + dy^2 once asked for, else WF_NONE32 */
+  int16_t dx, dy; /* |.| < 2 WF_POINT_MAX_MM */
   uint16_t bearing; /* of (dx, dy) once asked for (wf_goal_bearing), else WF_NONE16 */
 } wf_goal_t;
-#define WF_NONE32 0xFFFFFFFFu /* above every dx^2 + dy^2 (< 2^31) */
 
 static void wf_to_target(const wf_state_t *s, wf_goal_t *g) {
   g->x_mm = wf_q10_mm(s->x_q10);
   g->y_mm = wf_q10_mm(s->y_q10);
   g->dx = (int16_t)(s->target_x_mm - g->x_mm);
   g->dy = (int16_t)(s->target_y_mm - g->y_mm);
-  g->d2_memo = WF_NONE32;
   g->bearing = WF_NONE16;
 }
 
@@ -854,17 +878,14 @@ static int wf_goal_within(const wf_goal_t *g, uint16_t m) {
          (uint16_t)(g->dy < 0 ? -g->dy : g->dy) <= m;
 }
 
-/* |T - P|^2 of g, computed at most once a tick and only by the rules that
- * compare it (the others ask wf_goal_within first). g always points at
- * wf_step's own, non-const wf_goal_t, so the cast is well defined. */
-static uint32_t wf_goal_d2(const wf_goal_t *g) {
-  wf_goal_t *m = (wf_goal_t *)(uintptr_t)g;
-  if (m->d2_memo == WF_NONE32) {
-    uint16_t ax = (uint16_t)(g->dx < 0 ? -g->dx : g->dx);
-    uint16_t ay = (uint16_t)(g->dy < 0 ? -g->dy : g->dy);
-    m->d2_memo = wf_mul16(ax, ax) + wf_mul16(ay, ay);
-  }
-  return m->d2_memo;
+/* |T - P|^2 (< 2^31), for the rules that compare it: the arrival and the
+ * approach's ramp (each after wf_goal_within), a hit and the line's
+ * "closer" test (once each). Not inlined: four calls are smaller than
+ * four copies. */
+WF_NOINLINE static uint32_t wf_goal_d2(const wf_goal_t *g) {
+  uint16_t ax = (uint16_t)(g->dx < 0 ? -g->dx : g->dx);
+  uint16_t ay = (uint16_t)(g->dy < 0 ? -g->dy : g->dy);
+  return wf_mul16(ax, ax) + wf_mul16(ay, ay);
 }
 
 /* The bearing of (g->dx, g->dy), computed at most once a tick (Step 4's
@@ -907,6 +928,7 @@ static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
                         const wf_goal_t *g, uint8_t step, wf_output_t *out) {
   int16_t err = wf_angle_diff(wf_goal_bearing(g), in->azimuth_ddeg);
   int32_t v2, u = p->step1_v1_mrad_s, lo = p->step2_v1_mrad_s;
+  uint32_t d2;
   if (err > WF_PF_PIVOT_DDEG || err < -WF_PF_PIVOT_DDEG) {
     wf_drive(s, p, 0, err > 0 ? -(int32_t)p->turn_v2_mrad_s : p->turn_v2_mrad_s,
              (uint8_t)(step | WF_CENTRE), out);
@@ -914,11 +936,13 @@ static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
   }
   v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
                   -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
-  if (!wf_goal_within(g, WF_PF_RAMP_MM - 1) ||
-      wf_goal_d2(g) >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM) {
+  /* within the ramp's box the squared distance decides; outside it, it is
+   * beyond the ramp */
+  d2 = wf_goal_within(g, WF_PF_RAMP_MM - 1) ? wf_goal_d2(g) : 0xFFFFFFFFu;
+  if (d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM) {
     if (p->scan_ddeg) v2 = wf_scan_v2(s, p, in, err, (int16_t)v2); /* none near the point */
   } else if (u > lo) {
-    uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)wf_goal_d2(g) >> 2));
+    uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)d2 >> 2));
     u = lo + (int32_t)WF_BITS(x, 14);
   }
   wf_drive(s, p, u, v2, (uint8_t)(step | WF_CENTRE), out);

@@ -15,6 +15,8 @@ uint32_t wf_arith_udiv(uint32_t n, uint16_t d);
 uint32_t wf_arith_pd_mag(uint16_t k, uint16_t ax);
 void wf_arith_sincos(uint16_t az, int16_t *east, int16_t *north);
 int16_t wf_arith_q10_mm(int32_t x);
+uint16_t wf_arith_atan_ddeg(uint16_t t);
+uint16_t wf_arith_bearing(int16_t dx, int16_t dy);
 int32_t wf_arith_pose_add(int32_t acc, uint16_t ads, uint8_t neg, uint16_t h, int16_t c);
 
 #ifdef __cplusplus

@@ -2,11 +2,13 @@
 // replaced (kept here as oracles): the defaults image in program memory
 // against the field-by-field defaults, wf_init's divisions through
 // wf_udiv's short path against the plain divisions, Eq. 8's term with its
-// 16-bit path against the two partial products, the dead reckoning's sine,
-// position and travel against their plain forms, over the whole valid
+// 16-bit path against the two partial products, the dead reckoning's
+// position and travel against their plain forms, the sine and arctangent
+// tables against their knots and the true functions, over the whole valid
 // domain or random and edge values.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -193,44 +195,76 @@ TEST(WallfollowArith, InitDerivesTheOracleValues) {
 
 namespace {
 
-// The dead reckoning's sine and cosine as they were computed before the
-// cosine's square came from the sine's (oracle): each polynomial with its
-// own square.
-uint16_t old_mul_q15(uint16_t a, uint16_t b) {
-  return static_cast<uint16_t>((static_cast<uint32_t>(a) * b) >> 15);
+constexpr double kPi = 3.14159265358979323846;
+
+// The dead reckoning's sine (oracle): linear interpolation, rounded half
+// up, between knots round(16384 sin(0.8 k deg)) computed here in double.
+int32_t sin_knot(int k) {
+  return static_cast<int32_t>(std::lround(16384.0 * std::sin(k * 0.8 * kPi / 180.0)));
 }
-uint16_t old_sin_quarter_q14(uint16_t z) {
-  const uint16_t z2 = old_mul_q15(z, z);
-  auto t = static_cast<uint16_t>(10530u - old_mul_q15(z2, 1187u));
-  t = static_cast<uint16_t>(25730u - old_mul_q15(z2, t));
-  t = old_mul_q15(z, t);
-  return t > 16384u ? 16384u : t;
-}
-void old_sincos(uint16_t az, int16_t* east, int16_t* north) {
-  const int q = az / 900;
-  const auto a = static_cast<uint16_t>(az % 900);
-  const auto z = static_cast<uint16_t>((static_cast<uint32_t>(a) * 37283u) >> 10);
-  const auto sn = static_cast<int16_t>(old_sin_quarter_q14(z));
-  const auto cs = static_cast<int16_t>(old_sin_quarter_q14(static_cast<uint16_t>(32768u - z)));
-  const int16_t e[4] = {sn, cs, static_cast<int16_t>(-sn), static_cast<int16_t>(-cs)};
-  const int16_t n[4] = {cs, static_cast<int16_t>(-sn), static_cast<int16_t>(-cs), sn};
-  *east = e[q];
-  *north = n[q];
+int32_t oracle_sin_ddeg(int a) {
+  const int k = a / 8, f = a % 8;
+  return sin_knot(k) + ((sin_knot(k + 1) - sin_knot(k)) * f + 4) / 8;
 }
 
-// Every azimuth: the same components as with two squares, and within the
-// polynomial's 1.7e-4 of the true sine and cosine.
-TEST(WallfollowArith, SinCosEqualsTheTwoSquareFormOnEveryAzimuth) {
-  for (uint16_t az = 0; az < 3600; ++az) {
-    int16_t e = 0, n = 0, oe = 0, on = 0;
-    wf_arith_sincos(az, &e, &n);
-    old_sincos(az, &oe, &on);
-    ASSERT_EQ(oe, e) << "az " << az;
-    ASSERT_EQ(on, n) << "az " << az;
-    const double rad = az * 3.14159265358979323846 / 1800.0;
-    ASSERT_NEAR(std::sin(rad), e / 16384.0, 1.7e-4 + 0.5 / 16384) << "az " << az;
-    ASSERT_NEAR(std::cos(rad), n / 16384.0, 1.7e-4 + 0.5 / 16384) << "az " << az;
+// Every azimuth: the components are the table's interpolation of the
+// right quadrant (sine east, cosine north), and within 7.2e-5 of the true
+// sine and cosine (the polynomial before the table: 1.7e-4).
+TEST(WallfollowArith, SinCosInterpolatesTheKnotsOnEveryAzimuth) {
+  double worst = 0.0;
+  for (int az = 0; az < 3600; ++az) {
+    int16_t e = 0, n = 0;
+    wf_arith_sincos(static_cast<uint16_t>(az), &e, &n);
+    const int q = az / 900, a = az % 900;
+    const int32_t sn = oracle_sin_ddeg(a), cs = oracle_sin_ddeg(900 - a);
+    const int32_t oe[4] = {sn, cs, -sn, -cs}, on[4] = {cs, -sn, -cs, sn};
+    ASSERT_EQ(oe[q], e) << "az " << az;
+    ASSERT_EQ(on[q], n) << "az " << az;
+    const double rad = az * kPi / 1800.0;
+    worst = std::max(worst, std::fabs(std::sin(rad) - e / 16384.0));
+    worst = std::max(worst, std::fabs(std::cos(rad) - n / 16384.0));
   }
+  EXPECT_LT(worst, 7.2e-5);
+  EXPECT_GT(worst, 1e-5);  // a table, not the exact value: the bound is the real one
+}
+
+// The bearing's arctangent (oracle): knots round(8 atan(j / 32)) in ddeg,
+// linear between them (the fraction's 8 bits), rounded half up, then
+// rounded to ddeg.
+int32_t atan_knot(int j) {
+  return static_cast<int32_t>(std::lround(8.0 * 1800.0 / kPi * std::atan(j / 32.0)));
+}
+// Every vector of a grid over both signs and all octants, the axes and the
+// diagonals among them: the azimuth of (dx east, dy north) within 0.62
+// ddeg of atan2 (the polynomial before the table: 1.86 ddeg on this grid),
+// 0..3599; and every ratio of the octant against the oracle's knots.
+TEST(WallfollowArith, BearingWithinItsErrorOfAtan2) {
+  for (int t = 0; t <= 16384; ++t) {
+    const int j = t >> 9, f = (t >> 1) & 255;
+    const int32_t q3 = atan_knot(j) + (((atan_knot(j + 1) - atan_knot(j)) * f + 128) >> 8);
+    ASSERT_EQ((q3 + 4) >> 3, wf_arith_atan_ddeg(static_cast<uint16_t>(t))) << t;
+  }
+  double worst = 0.0;
+  for (int dx = -3000; dx <= 3000; dx += 7) {
+    for (int dy = -3000; dy <= 3000; dy += 11) {
+      if (dx == 0 && dy == 0) continue;
+      const uint16_t b = wf_arith_bearing(static_cast<int16_t>(dx), static_cast<int16_t>(dy));
+      ASSERT_LT(b, 3600u);
+      double want = std::atan2(dx, dy) * 1800.0 / kPi;  // clockwise from north
+      if (want < 0) want += 3600.0;
+      double err = std::fabs(b - want);
+      if (err > 1800.0) err = 3600.0 - err;
+      worst = std::max(worst, err);
+    }
+  }
+  for (int16_t v : {int16_t{1}, int16_t{-1}, int16_t{32767}, int16_t{-32767}}) {
+    EXPECT_EQ(0u, wf_arith_bearing(0, v > 0 ? v : static_cast<int16_t>(-v)));
+    EXPECT_EQ(v > 0 ? 900u : 2700u, wf_arith_bearing(v, 0));
+    EXPECT_EQ(1800u, wf_arith_bearing(0, static_cast<int16_t>(v > 0 ? -v : v)));
+    EXPECT_EQ(v > 0 ? 450u : 3150u, wf_arith_bearing(v, v > 0 ? v : static_cast<int16_t>(-v)));
+  }
+  EXPECT_LT(worst, 0.62);
+  EXPECT_GT(worst, 0.3);  // rounded to ddeg: the bound is the real one
 }
 
 // x / 1024 truncated toward zero, clamped to +-WF_POINT_MAX_MM (oracle),

@@ -4,7 +4,10 @@
 // goal, gate, front guard, align fallback, blind turn, hit bound): every
 // output and every byte of the state must be bit-identical, for random and
 // edge inputs, params and states, and tick by tick in the closed-loop
-// scenarios of both goal modes with the project's defaults.
+// scenarios of both goal modes with the project's defaults. The reference's
+// sine and bearing are the current core's tables computed the plain way
+// (they replaced its polynomials; test_wallfollow_arith.cpp holds them to
+// the true functions).
 #include <gtest/gtest.h>
 
 #include <cstdint>
