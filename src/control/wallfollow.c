@@ -291,30 +291,34 @@ static uint16_t wf_knot_lerp(const uint16_t *k, uint8_t f) {
  * around a (the step 0..229: the knots rise), the fraction (a & 7) / 8
  * = ((a & 7) << 5) / 256; |error| < 7.2e-5 (0.004 deg). The knot a >> 3
  * is at byte offset (a >> 2) & ~1: two shifts instead of a three-bit
- * shift loop. Not inlined: two calls are smaller than two copies. */
-WF_NOINLINE static uint16_t wf_sin_ddeg(uint16_t a) {
+ * shift loop. */
+static uint16_t wf_sin_ddeg(uint16_t a) {
   return wf_knot_lerp(
       (const uint16_t *)(const void *)((const uint8_t *)wf_sin_knots + ((a >> 2) & 0xFFFEu)),
       (uint8_t)((uint8_t)a << 5));
 }
 
-/* East (sin) and north (cos) components of azimuth az (ddeg, clockwise
- * from north, 0..3599), Q14; the cosine is the sine of 90 deg - a. */
-static void wf_sincos(uint16_t az, int16_t *east, int16_t *north) {
+/* sin(az ddeg) in Q14 for az 0..3599 (the east component of azimuth az,
+ * clockwise from north; the north one is the sine of az + 90 deg): the
+ * quarter wave mirrored in the 2nd and 4th quadrants, negated in the 3rd
+ * and 4th. */
+static int16_t wf_sine(uint16_t az) {
   uint8_t q = 0;
-  uint16_t sn, cs;
+  uint16_t v;
   while (az >= 900u) {
     az = (uint16_t)(az - 900u);
     ++q;
   }
-  sn = wf_sin_ddeg(az);
-  cs = wf_sin_ddeg((uint16_t)(900u - az));
-  switch (q) {
-    case 0: *east = (int16_t)sn; *north = (int16_t)cs; break;
-    case 1: *east = (int16_t)cs; *north = (int16_t)-(int16_t)sn; break;
-    case 2: *east = (int16_t)-(int16_t)sn; *north = (int16_t)-(int16_t)cs; break;
-    default: *east = (int16_t)-(int16_t)cs; *north = (int16_t)sn; break;
-  }
+  if (q & 1u) az = (uint16_t)(900u - az);
+  v = wf_sin_ddeg(az);
+  return (q & 2u) ? (int16_t)-(int16_t)v : (int16_t)v;
+}
+
+/* az + 90 deg, wrapped to 0..3599 (az 0..3599): the azimuth whose sine is
+ * az's cosine. */
+static uint16_t wf_quarter_on(uint16_t az) {
+  az = (uint16_t)(az + 900u);
+  return az >= 3600u ? (uint16_t)(az - 3600u) : az;
 }
 
 /* floor(mn * 2^14 / mx) for mn <= mx <= 32768, mx >= 1 (the udiv of
@@ -736,8 +740,7 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
     s->target_x_mm = p->target_x_mm;
     s->target_y_mm = p->target_y_mm;
   } else if (WF_HAS_POSE(p)) {
-    int16_t e, n;
-    wf_sincos(p->target_az_ddeg, &e, &n);
+    int16_t e = wf_sine(p->target_az_ddeg), n = wf_sine(wf_quarter_on(p->target_az_ddeg));
     s->target_x_mm = (int16_t)(((int32_t)e * WF_LINE_FAR_MM) / 16384);
     s->target_y_mm = (int16_t)(((int32_t)n * WF_LINE_FAR_MM) / 16384);
   }
@@ -805,7 +808,6 @@ static int16_t wf_q10_mm(int32_t x) {
  * negative h c rounds as (8192 - |h c|) >> 14 = -((|h c| + 8191) >> 14).
  * A tick's travel is a few half ticks: then ads * step by additions (a
  * product costs more). */
-WF_NOINLINE
 static int32_t wf_pose_add(int32_t acc, uint16_t ads, uint8_t neg, uint16_t h, int16_t c) {
   uint32_t x = wf_mul16(h, (uint16_t)(c < 0 ? -c : c)) + (c < 0 ? 8191u : 8192u);
   uint16_t step = WF_BITS(x, 14);
@@ -828,9 +830,9 @@ static int32_t wf_pose_add(int32_t acc, uint16_t ads, uint8_t neg, uint16_t h, i
 static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                            int16_t daz) {
   int16_t l = (int16_t)(uint16_t)in->left_ticks, r = (int16_t)(uint16_t)in->right_ticks;
-  int16_t e, n, dl, dr, ds;
-  uint16_t ads;
-  uint8_t neg;
+  int16_t dl, dr, ds;
+  uint16_t ads, az;
+  uint8_t neg, i;
   if (!(s->flags2 & WF_G_ENC)) {
     s->enc_l = l;
     s->enc_r = r;
@@ -848,9 +850,12 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   if (ds == 0) return;
   neg = ds < 0;
   ads = (uint16_t)(neg ? -ds : ds);
-  wf_sincos(wf_angle_add(in->azimuth_ddeg, (int16_t)(-(daz / 2))), &e, &n);
-  s->x_q10 = wf_pose_add(s->x_q10, ads, neg, p->half_tick_q10, e);
-  s->y_q10 = wf_pose_add(s->y_q10, ads, neg, p->half_tick_q10, n);
+  az = wf_angle_add(in->azimuth_ddeg, (int16_t)(-(daz / 2)));
+  for (i = 0; i < 2u; ++i) { /* east: sin az; north: cos az = sin(az + 90 deg) */
+    int32_t *acc = i ? &s->y_q10 : &s->x_q10;
+    *acc = wf_pose_add(*acc, ads, neg, p->half_tick_q10, wf_sine(az));
+    az = wf_quarter_on(az);
+  }
 }
 
 /* The point goal's view of one tick, computed once by wf_step after the

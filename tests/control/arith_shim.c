@@ -13,7 +13,10 @@
 uint16_t wf_arith_echo_for(uint32_t mm, uint16_t c) { return wf_echo_for(mm, c); }
 uint32_t wf_arith_udiv(uint32_t n, uint16_t d) { return wf_udiv(n, d); }
 uint32_t wf_arith_pd_mag(uint16_t k, uint16_t ax) { return wf_pd_mag(k, ax); }
-void wf_arith_sincos(uint16_t az, int16_t *east, int16_t *north) { wf_sincos(az, east, north); }
+void wf_arith_sincos(uint16_t az, int16_t *east, int16_t *north) {
+  *east = wf_sine(az);
+  *north = wf_sine(wf_quarter_on(az));
+}
 int16_t wf_arith_q10_mm(int32_t x) { return wf_q10_mm(x); }
 uint16_t wf_arith_atan_ddeg(uint16_t t) { return wf_atan_ddeg(t); }
 uint16_t wf_arith_bearing(int16_t dx, int16_t dy) { return wf_bearing(dx, dy); }
