@@ -39,6 +39,20 @@
 #define WF_NOINLINE
 #endif
 
+/* Constant tables live in program memory: on the ATmega162 a const table
+ * without PROGMEM would be copied to RAM at start-up, and it is read with
+ * the program-memory load (LPM). */
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#define WF_FLASH PROGMEM
+#define WF_FLASH_BYTE(a) pgm_read_byte(a)
+#define WF_FLASH_WORD(a) pgm_read_word(a)
+#else
+#define WF_FLASH
+#define WF_FLASH_BYTE(a) (*(a))
+#define WF_FLASH_WORD(a) (*(a))
+#endif
+
 /* ------------------------------------------------------------ integer math */
 
 /* Not inlined: called from many places, a call is smaller than a 32-bit
@@ -110,13 +124,6 @@ static uint32_t wf_mul16(uint16_t a, uint16_t b) {
 #define WF_BITS(x, s)                                              \
   ((uint16_t)((uint16_t)((uint16_t)((x) >> 16) << (16 - (s))) |    \
               (uint8_t)((uint8_t)((x) >> 8) >> ((s) - 8))))
-
-/* (uint16_t)((a * b) >> 15): a Q15 product (inlined into its one caller,
- * the sine polynomial: a call each would cost a fifth of the product). */
-static uint16_t wf_mul_q15(uint16_t a, uint16_t b) {
-  uint32_t x = wf_mul16(a, b);
-  return WF_BITS(x, 15);
-}
 
 /* Rounded divisions (to nearest, halves away from zero, as
  * (num + den / 2) / den for num >= 0 and -((-num + den / 2) / den) below 0)
@@ -250,39 +257,68 @@ static uint16_t wf_angle_add(uint16_t a, int16_t delta) {
 }
 
 /* ------------------------------------------------------------ trigonometry
- * For the point goal's dead reckoning and bearing; fixed point, no tables
- * (a table would need the AVR's program-memory reads). */
+ * For the point goal's dead reckoning and bearing; fixed point. */
 
-/* sin(pi/2 z) for z in Q15 (0..32768), in Q14: the least-squares odd
- * polynomial z (A - z^2 (B - C z^2)), |error| < 1.7e-4 (0.01 deg). */
-static uint16_t wf_sin_quarter_q14(uint16_t z) {
-  uint16_t z2 = wf_mul_q15(z, z);
-  uint16_t t = (uint16_t)(10530u - wf_mul_q15(z2, 1187u));
-  t = (uint16_t)(25730u - wf_mul_q15(z2, t));
-  t = wf_mul_q15(z, t);
-  return t > 16384u ? 16384u : t;
+/* round(16384 sin(0.8 k deg)), k = 0..113: a quarter wave with knots
+ * 8 ddeg apart (a power of two: the knot and the fraction are shifts),
+ * one knot past 90 deg for the interpolation up to it. */
+static const uint16_t wf_sin_knots[114] WF_FLASH = {
+    0u,     229u,   457u,   686u,   915u,   1143u,  1371u,  1599u,  1826u,  2053u,
+    2280u,  2507u,  2732u,  2958u,  3182u,  3406u,  3630u,  3853u,  4075u,  4296u,
+    4516u,  4735u,  4954u,  5172u,  5388u,  5604u,  5818u,  6031u,  6243u,  6454u,
+    6664u,  6872u,  7079u,  7285u,  7489u,  7692u,  7893u,  8093u,  8291u,  8487u,
+    8682u,  8875u,  9067u,  9256u,  9444u,  9630u,  9814u,  9997u,  10177u, 10355u,
+    10531u, 10706u, 10878u, 11048u, 11216u, 11381u, 11545u, 11706u, 11865u, 12021u,
+    12176u, 12328u, 12477u, 12624u, 12769u, 12911u, 13050u, 13187u, 13322u, 13454u,
+    13583u, 13710u, 13833u, 13955u, 14073u, 14189u, 14302u, 14412u, 14520u, 14624u,
+    14726u, 14825u, 14921u, 15014u, 15104u, 15191u, 15275u, 15356u, 15435u, 15510u,
+    15582u, 15651u, 15717u, 15780u, 15840u, 15897u, 15951u, 16002u, 16049u, 16094u,
+    16135u, 16173u, 16208u, 16240u, 16269u, 16294u, 16317u, 16336u, 16352u, 16364u,
+    16374u, 16380u, 16384u, 16384u};
+
+/* The value between knot k[0] and k[1] (in program memory, k[1] - k[0] in
+ * 0..255) at the fraction f / 256, rounded half up: k[0] +
+ * ((k[1] - k[0]) f + 128) >> 8, an 8x8-bit product below 2^16 whose high
+ * byte is the shift. */
+static uint16_t wf_knot_lerp(const uint16_t *k, uint8_t f) {
+  uint16_t lo = WF_FLASH_WORD(k);
+  uint8_t d = (uint8_t)(WF_FLASH_WORD(k + 1) - lo);
+  uint16_t x = (uint16_t)((uint16_t)((uint16_t)d * f) + 128u);
+  return (uint16_t)(lo + (uint16_t)(x >> 8u));
 }
 
-/* East (sin) and north (cos) components of azimuth az (ddeg, clockwise
- * from north), Q14. */
-static void wf_sincos(uint16_t az, int16_t *east, int16_t *north) {
+/* sin(a ddeg) in Q14 for 0 <= a <= 900: linear between the two knots
+ * around a (the step 0..229: the knots rise), the fraction (a & 7) / 8
+ * = ((a & 7) << 5) / 256; |error| < 7.2e-5 (0.004 deg). The knot a >> 3
+ * is at byte offset (a >> 2) & ~1: two shifts instead of a three-bit
+ * shift loop. */
+static uint16_t wf_sin_ddeg(uint16_t a) {
+  return wf_knot_lerp(
+      (const uint16_t *)(const void *)((const uint8_t *)wf_sin_knots + ((a >> 2) & 0xFFFEu)),
+      (uint8_t)((uint8_t)a << 5));
+}
+
+/* sin(az ddeg) in Q14 for az 0..3599 (the east component of azimuth az,
+ * clockwise from north; the north one is the sine of az + 90 deg): the
+ * quarter wave mirrored in the 2nd and 4th quadrants, negated in the 3rd
+ * and 4th. */
+static int16_t wf_sine(uint16_t az) {
   uint8_t q = 0;
-  uint16_t z, sn, cs;
-  uint32_t x;
+  uint16_t v;
   while (az >= 900u) {
     az = (uint16_t)(az - 900u);
     ++q;
   }
-  x = wf_mul16(az, 37283u);
-  z = WF_BITS(x, 10); /* az * 32768 / 900 */
-  sn = wf_sin_quarter_q14(z);
-  cs = wf_sin_quarter_q14((uint16_t)(32768u - z));
-  switch (q) {
-    case 0: *east = (int16_t)sn; *north = (int16_t)cs; break;
-    case 1: *east = (int16_t)cs; *north = (int16_t)-(int16_t)sn; break;
-    case 2: *east = (int16_t)-(int16_t)sn; *north = (int16_t)-(int16_t)cs; break;
-    default: *east = (int16_t)-(int16_t)cs; *north = (int16_t)sn; break;
-  }
+  if (q & 1u) az = (uint16_t)(900u - az);
+  v = wf_sin_ddeg(az);
+  return (q & 2u) ? (int16_t)-(int16_t)v : (int16_t)v;
+}
+
+/* az + 90 deg, wrapped to 0..3599 (az 0..3599): the azimuth whose sine is
+ * az's cosine. */
+static uint16_t wf_quarter_on(uint16_t az) {
+  az = (uint16_t)(az + 900u);
+  return az >= 3600u ? (uint16_t)(az - 3600u) : az;
 }
 
 /* floor(mn * 2^14 / mx) for mn <= mx <= 32768, mx >= 1 (the udiv of
@@ -304,23 +340,31 @@ static uint16_t wf_ratio_q14(uint16_t mn, uint16_t mx) {
   return q;
 }
 
+/* round(8 atan(j / 32)) in ddeg (Q3), j = 0..33: knots 1/32 apart in the
+ * octant's ratio (steps 0..143), one past 45 deg for the interpolation up
+ * to it. */
+static const uint16_t wf_atan_knots[34] WF_FLASH = {
+    0u,    143u,  286u,  428u,  570u,  710u,  850u,  987u,  1123u, 1257u,
+    1388u, 1518u, 1644u, 1769u, 1890u, 2009u, 2125u, 2238u, 2349u, 2456u,
+    2560u, 2662u, 2761u, 2857u, 2950u, 3040u, 3128u, 3212u, 3295u, 3375u,
+    3452u, 3527u, 3600u, 3671u};
+
+/* atan(t / 2^14) in ddeg, rounded, for 0 <= t <= 16384: linear between
+ * the two knots around t (knot t >> 9, fraction ((t >> 1) & 255) / 256) in
+ * Q3 ddeg (error < 0.17 ddeg), then rounded to ddeg. */
+static uint16_t wf_atan_ddeg(uint16_t t) {
+  uint16_t q3 = wf_knot_lerp(wf_atan_knots + (uint8_t)(t >> 9), (uint8_t)(t >> 1));
+  return (uint16_t)((uint16_t)(q3 + 4u) >> 3);
+}
+
 /* Azimuth (ddeg, clockwise from north) of the vector (east dx, north dy),
- * |dx|, |dy| <= 32767, not both 0. atan on the octant's ratio t in [0, 1]:
- * pi/4 t + t (1 - t)(0.2447 + 0.0663 t), |error| < 0.09 deg; one division. */
+ * |dx|, |dy| <= 32767, not both 0: atan of the octant's ratio t in [0, 1]
+ * (floored to Q14, one division), |error| < 0.62 ddeg with the rounding. */
 static uint16_t wf_bearing(int16_t dx, int16_t dy) {
   uint16_t ax = (uint16_t)(dx < 0 ? -dx : dx), ay = (uint16_t)(dy < 0 ? -dy : dy);
-  uint16_t mn = ax < ay ? ax : ay, mx = ax < ay ? ay : ax, t, u, w, a;
-  uint32_t x;
+  uint16_t mn = ax < ay ? ax : ay, mx = ax < ay ? ay : ax, a;
   if (mx == 0u) return 0;
-  t = wf_ratio_q14(mn, mx); /* Q14, 0..16384 */
-  x = wf_mul16(t, (uint16_t)(16384u - t));
-  u = WF_BITS(x, 14); /* t (1 - t) */
-  x = wf_mul16(2431u, t);
-  w = (uint16_t)(8973u + WF_BITS(x, 14)); /* Q6 ddeg */
-  x = wf_mul16(450u, t) + 8192u;
-  a = WF_BITS(x, 14);
-  x = wf_mul16(u, w) + 524288u;
-  a = (uint16_t)(a + (uint16_t)((uint16_t)(x >> 16) >> 4));
+  a = wf_atan_ddeg(wf_ratio_q14(mn, mx));
   if (ax > ay) a = (uint16_t)(900u - a);
   if (dy < 0) a = (uint16_t)(1800u - a);
   if (dx < 0) a = (uint16_t)(3600u - a);
@@ -329,18 +373,8 @@ static uint16_t wf_bearing(int16_t dx, int16_t dy) {
 
 /* ------------------------------------------------------------ defaults */
 
-/* The defaults as one image in program memory, copied byte by byte: on the
- * ATmega162 a table costs its own size in flash (a const table without
- * PROGMEM would be copied to RAM at start-up), field-by-field stores cost
- * several times that. */
-#if defined(__AVR__)
-#include <avr/pgmspace.h>
-#define WF_FLASH PROGMEM
-#define WF_FLASH_BYTE(a) pgm_read_byte(a)
-#else
-#define WF_FLASH
-#define WF_FLASH_BYTE(a) (*(a))
-#endif
+/* The defaults as one image in program memory (WF_FLASH), copied byte by
+ * byte: field-by-field stores cost several times its size in flash. */
 
 /* The servo curves are the inverse of the default Parallax-style curves of
  * src/core (default_left/right_servo_curve) as to_core_params() builds it:
@@ -709,8 +743,7 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
     s->target_x_mm = p->target_x_mm;
     s->target_y_mm = p->target_y_mm;
   } else if (WF_HAS_POSE(p)) {
-    int16_t e, n;
-    wf_sincos(p->target_az_ddeg, &e, &n);
+    int16_t e = wf_sine(p->target_az_ddeg), n = wf_sine(wf_quarter_on(p->target_az_ddeg));
     s->target_x_mm = (int16_t)(((int32_t)e * WF_LINE_FAR_MM) / 16384);
     s->target_y_mm = (int16_t)(((int32_t)n * WF_LINE_FAR_MM) / 16384);
   }
@@ -758,24 +791,35 @@ static int wf_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_
 /* ------------------------------------------------------------ point goal */
 
 /* x / 1024 truncated toward zero (no implementation-defined shift of a
- * negative number), clamped to +-WF_POINT_MAX_MM. */
+ * negative number), clamped to +-WF_POINT_MAX_MM. Below the clamp |x| <
+ * 2^24, so |x| >> 10 is bytes 1-2 of |x| shifted by 2 (WF_BITS would shift
+ * the empty top byte too). */
+#if (WF_POINT_MAX_MM + 1L) * 1024L > 0x1000000L
+#error "wf_q10_mm assumes (WF_POINT_MAX_MM + 1) << 10 <= 2^24"
+#endif
 WF_NOINLINE
 static int16_t wf_q10_mm(int32_t x) {
   uint32_t u = x >= 0 ? (uint32_t)x : 0u - (uint32_t)x;
   uint16_t m = u >= ((uint32_t)WF_POINT_MAX_MM + 1u) << 10 ? (uint16_t)WF_POINT_MAX_MM
-                                                           : WF_BITS(u, 10);
+                                                           : (uint16_t)((uint16_t)(u >> 8) >> 2);
   return x >= 0 ? (int16_t)m : (int16_t)-(int16_t)m;
 }
 
-/* acc + ds * ((h * c + 8192) >> 14) (an arithmetic shift), |ds| < 2^14,
- * |c| <= 16384, wrapping as int32 addition does on every target: on the
- * magnitudes with 16x16-bit products; a negative h c rounds as
- * (8192 - |h c|) >> 14 = -((|h c| + 8191) >> 14). */
-WF_NOINLINE
-static int32_t wf_pose_add(int32_t acc, int16_t ds, uint16_t h, int16_t c) {
+/* acc + ds * ((h * c + 8192) >> 14) (an arithmetic shift), ds = +-ads,
+ * 1 <= ads < 2^14 (neg: ds < 0), |c| <= 16384, wrapping as int32 addition
+ * does on every target: on the magnitudes with 16x16-bit products; a
+ * negative h c rounds as (8192 - |h c|) >> 14 = -((|h c| + 8191) >> 14).
+ * A tick's travel is a few half ticks: then ads * step by additions (a
+ * product costs more). */
+static int32_t wf_pose_add(int32_t acc, uint16_t ads, uint8_t neg, uint16_t h, int16_t c) {
   uint32_t x = wf_mul16(h, (uint16_t)(c < 0 ? -c : c)) + (c < 0 ? 8191u : 8192u);
-  uint32_t d = wf_mul16((uint16_t)(ds < 0 ? -ds : ds), WF_BITS(x, 14));
-  if ((c < 0) != (ds < 0)) return (int32_t)((uint32_t)acc - d);
+  uint16_t step = WF_BITS(x, 14);
+  uint32_t d = step;
+  if (ads > 3u)
+    d = wf_mul16(ads, step);
+  else if (ads > 1u)
+    d += ads > 2u ? (uint32_t)step + step : step;
+  if ((c < 0) != neg) return (int32_t)((uint32_t)acc - d);
   return (int32_t)((uint32_t)acc + d);
 }
 
@@ -783,49 +827,73 @@ static int32_t wf_pose_add(int32_t acc, int16_t ds, uint16_t h, int16_t c) {
  * since the last tick is the mean of the two wheels' encoder increments
  * (ds half ticks), along the compass heading halfway between the last and
  * this tick's azimuth. x += ds * round(half_tick * sin); y with cos. The
- * counts wrap at 16 bits (a tick's increment must stay within +-32767). */
+ * counts wrap at 16 bits (a tick's increment must stay within +-32767).
+ * ds = dl + dr clamped to +-16383; increments within +-8191 need no clamp
+ * and add in 16 bits. */
 static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                            int16_t daz) {
   int16_t l = (int16_t)(uint16_t)in->left_ticks, r = (int16_t)(uint16_t)in->right_ticks;
-  int16_t e, n;
-  int32_t ds;
+  int16_t dl, dr, ds;
+  uint16_t ads, az;
+  uint8_t neg, i;
   if (!(s->flags2 & WF_G_ENC)) {
     s->enc_l = l;
     s->enc_r = r;
     s->flags2 |= WF_G_ENC;
     return;
   }
-  ds = (int32_t)(int16_t)(uint16_t)((uint16_t)l - (uint16_t)s->enc_l) +
-       (int32_t)(int16_t)(uint16_t)((uint16_t)r - (uint16_t)s->enc_r);
+  dl = (int16_t)(uint16_t)((uint16_t)l - (uint16_t)s->enc_l);
+  dr = (int16_t)(uint16_t)((uint16_t)r - (uint16_t)s->enc_r);
   s->enc_l = l;
   s->enc_r = r;
+  if ((uint16_t)((uint16_t)dl + 8191u) <= 16382u && (uint16_t)((uint16_t)dr + 8191u) <= 16382u)
+    ds = (int16_t)(dl + dr);
+  else
+    ds = (int16_t)wf_clamp32((int32_t)dl + dr, -16383, 16383);
   if (ds == 0) return;
-  ds = wf_clamp32(ds, -16383, 16383);
-  wf_sincos(wf_angle_add(in->azimuth_ddeg, (int16_t)(-(daz / 2))), &e, &n);
-  s->x_q10 = wf_pose_add(s->x_q10, (int16_t)ds, p->half_tick_q10, e);
-  s->y_q10 = wf_pose_add(s->y_q10, (int16_t)ds, p->half_tick_q10, n);
+  neg = ds < 0;
+  ads = (uint16_t)(neg ? -ds : ds);
+  az = wf_angle_add(in->azimuth_ddeg, (int16_t)(-(daz / 2)));
+  for (i = 0; i < 2u; ++i) { /* east: sin az; north: cos az = sin(az + 90 deg) */
+    int32_t *acc = i ? &s->y_q10 : &s->x_q10;
+    *acc = wf_pose_add(*acc, ads, neg, p->half_tick_q10, wf_sine(az));
+    az = wf_quarter_on(az);
+  }
 }
 
 /* The point goal's view of one tick, computed once by wf_step after the
- * pose update: the estimated position (mm), the target minus it and its
- * squared length. */
+ * pose update: the estimated position (mm) and the target minus it; its
+ * bearing once asked for (wf_goal_bearing) and its squared length where a
+ * rule compares it (wf_goal_d2). */
 typedef struct {
   int16_t x_mm, y_mm;
   int16_t dx, dy; /* |.| < 2 WF_POINT_MAX_MM */
-  uint32_t d2;
   uint16_t bearing; /* of (dx, dy) once asked for (wf_goal_bearing), else WF_NONE16 */
 } wf_goal_t;
 
 static void wf_to_target(const wf_state_t *s, wf_goal_t *g) {
-  uint16_t ax, ay;
   g->x_mm = wf_q10_mm(s->x_q10);
   g->y_mm = wf_q10_mm(s->y_q10);
   g->dx = (int16_t)(s->target_x_mm - g->x_mm);
   g->dy = (int16_t)(s->target_y_mm - g->y_mm);
-  ax = (uint16_t)(g->dx < 0 ? -g->dx : g->dx);
-  ay = (uint16_t)(g->dy < 0 ? -g->dy : g->dy);
-  g->d2 = wf_mul16(ax, ax) + wf_mul16(ay, ay);
   g->bearing = WF_NONE16;
+}
+
+/* |dx| and |dy| both at most m: otherwise dx^2 + dy^2 > m^2, so a
+ * comparison of the squared distance with m^2 needs no products. */
+static int wf_goal_within(const wf_goal_t *g, uint16_t m) {
+  return (uint16_t)(g->dx < 0 ? -g->dx : g->dx) <= m &&
+         (uint16_t)(g->dy < 0 ? -g->dy : g->dy) <= m;
+}
+
+/* |T - P|^2 (< 2^31), for the rules that compare it: the arrival and the
+ * approach's ramp (each after wf_goal_within), a hit and the line's
+ * "closer" test (once each). Not inlined: four calls are smaller than
+ * four copies. */
+WF_NOINLINE static uint32_t wf_goal_d2(const wf_goal_t *g) {
+  uint16_t ax = (uint16_t)(g->dx < 0 ? -g->dx : g->dx);
+  uint16_t ay = (uint16_t)(g->dy < 0 ? -g->dy : g->dy);
+  return wf_mul16(ax, ax) + wf_mul16(ay, ay);
 }
 
 /* The bearing of (g->dx, g->dy), computed at most once a tick (Step 4's
@@ -868,6 +936,7 @@ static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
                         const wf_goal_t *g, uint8_t step, wf_output_t *out) {
   int16_t err = wf_angle_diff(wf_goal_bearing(g), in->azimuth_ddeg);
   int32_t v2, u = p->step1_v1_mrad_s, lo = p->step2_v1_mrad_s;
+  uint32_t d2;
   if (err > WF_PF_PIVOT_DDEG || err < -WF_PF_PIVOT_DDEG) {
     wf_drive(s, p, 0, err > 0 ? -(int32_t)p->turn_v2_mrad_s : p->turn_v2_mrad_s,
              (uint8_t)(step | WF_CENTRE), out);
@@ -875,10 +944,13 @@ static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
   }
   v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
                   -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
-  if (g->d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM) {
+  /* within the ramp's box the squared distance decides; outside it, it is
+   * beyond the ramp */
+  d2 = wf_goal_within(g, WF_PF_RAMP_MM - 1) ? wf_goal_d2(g) : 0xFFFFFFFFu;
+  if (d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM) {
     if (p->scan_ddeg) v2 = wf_scan_v2(s, p, in, err, (int16_t)v2); /* none near the point */
   } else if (u > lo) {
-    uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)g->d2 >> 2));
+    uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)d2 >> 2));
     u = lo + (int32_t)WF_BITS(x, 14);
   }
   wf_drive(s, p, u, v2, (uint8_t)(step | WF_CENTRE), out);
@@ -896,7 +968,7 @@ static int wf_hit(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g,
     return 0;
   }
   if (WF_HAS_POSE(p)) {
-    s->hit_d2 = g->d2;
+    s->hit_d2 = wf_goal_d2(g);
     s->hit_x_mm = g->x_mm;
     s->hit_y_mm = g->y_mm;
   }
@@ -924,7 +996,7 @@ static int wf_line_met(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g) 
   if ((s->flags2 & WF_G_SIDE_POS) ? a > b : a < b) return 0;
   /* the line goal's T is WF_LINE_FAR_MM away: 1/64 of |T - H|^2 is about
    * 0.1 m closer there (the point goal's 1/16: 3 % of the way) */
-  return g->d2 < s->hit_d2 - (WF_IS_POINT(p) ? s->hit_d2 >> 4 : s->hit_d2 >> 6);
+  return wf_goal_d2(g) < s->hit_d2 - (WF_IS_POINT(p) ? s->hit_d2 >> 4 : s->hit_d2 >> 6);
 }
 
 /* Straight drive toward target_az with the compass heading hold (Step 1 and
@@ -1213,7 +1285,9 @@ void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_outpu
   if (WF_HAS_POSE(p)) {
     wf_pose_update(s, p, in, daz);
     wf_to_target(s, &g);
-    if (WF_IS_POINT(p) && wf_arrived(s, p, g.d2, out)) return;
+    if (WF_IS_POINT(p) && wf_goal_within(&g, p->tolerance_mm) &&
+        wf_arrived(s, p, wf_goal_d2(&g), out))
+      return;
   }
   switch (s->step) {
     case WF_STEP_TO_TARGET:

@@ -2,10 +2,14 @@
 // replaced (kept here as oracles): the defaults image in program memory
 // against the field-by-field defaults, wf_init's divisions through
 // wf_udiv's short path against the plain divisions, Eq. 8's term with its
-// 16-bit path against the two partial products, over the whole valid
+// 16-bit path against the two partial products, the dead reckoning's
+// position and travel against their plain forms, the sine and arctangent
+// tables against their knots and the true functions, over the whole valid
 // domain or random and edge values.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -189,3 +193,136 @@ TEST(WallfollowArith, InitDerivesTheOracleValues) {
     ASSERT_EQ(k < 26000u ? k : 0u, s.k2br_q12) << p.half_track_um << " " << p.wheel_radius_um;
   }
 }
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The dead reckoning's sine (oracle): linear interpolation, rounded half
+// up, between knots round(16384 sin(0.8 k deg)) computed here in double.
+int32_t sin_knot(int k) {
+  return static_cast<int32_t>(std::lround(16384.0 * std::sin(k * 0.8 * kPi / 180.0)));
+}
+int32_t oracle_sin_ddeg(int a) {
+  const int k = a / 8, f = a % 8;
+  return sin_knot(k) + ((sin_knot(k + 1) - sin_knot(k)) * f + 4) / 8;
+}
+
+// Every azimuth: the components are the table's interpolation of the
+// right quadrant (sine east, cosine north), and within 7.2e-5 of the true
+// sine and cosine (the polynomial before the table: 1.7e-4).
+TEST(WallfollowArith, SinCosInterpolatesTheKnotsOnEveryAzimuth) {
+  double worst = 0.0;
+  for (int az = 0; az < 3600; ++az) {
+    int16_t e = 0, n = 0;
+    wf_arith_sincos(static_cast<uint16_t>(az), &e, &n);
+    const int q = az / 900, a = az % 900;
+    const int32_t sn = oracle_sin_ddeg(a), cs = oracle_sin_ddeg(900 - a);
+    const int32_t oe[4] = {sn, cs, -sn, -cs}, on[4] = {cs, -sn, -cs, sn};
+    ASSERT_EQ(oe[q], e) << "az " << az;
+    ASSERT_EQ(on[q], n) << "az " << az;
+    const double rad = az * kPi / 1800.0;
+    worst = std::max(worst, std::fabs(std::sin(rad) - e / 16384.0));
+    worst = std::max(worst, std::fabs(std::cos(rad) - n / 16384.0));
+  }
+  EXPECT_LT(worst, 7.2e-5);
+  EXPECT_GT(worst, 1e-5);  // a table, not the exact value: the bound is the real one
+}
+
+// The bearing's arctangent (oracle): knots round(8 atan(j / 32)) in ddeg,
+// linear between them (the fraction's 8 bits), rounded half up, then
+// rounded to ddeg.
+int32_t atan_knot(int j) {
+  return static_cast<int32_t>(std::lround(8.0 * 1800.0 / kPi * std::atan(j / 32.0)));
+}
+// Every vector of a grid over both signs and all octants, the axes and the
+// diagonals among them: the azimuth of (dx east, dy north) within 0.62
+// ddeg of atan2 (the polynomial before the table: 1.86 ddeg on this grid),
+// 0..3599; and every ratio of the octant against the oracle's knots.
+TEST(WallfollowArith, BearingWithinItsErrorOfAtan2) {
+  for (int t = 0; t <= 16384; ++t) {
+    const int j = t >> 9, f = (t >> 1) & 255;
+    const int32_t q3 = atan_knot(j) + (((atan_knot(j + 1) - atan_knot(j)) * f + 128) >> 8);
+    ASSERT_EQ((q3 + 4) >> 3, wf_arith_atan_ddeg(static_cast<uint16_t>(t))) << t;
+  }
+  double worst = 0.0;
+  for (int dx = -3000; dx <= 3000; dx += 7) {
+    for (int dy = -3000; dy <= 3000; dy += 11) {
+      if (dx == 0 && dy == 0) continue;
+      const uint16_t b = wf_arith_bearing(static_cast<int16_t>(dx), static_cast<int16_t>(dy));
+      ASSERT_LT(b, 3600u);
+      double want = std::atan2(dx, dy) * 1800.0 / kPi;  // clockwise from north
+      if (want < 0) want += 3600.0;
+      double err = std::fabs(b - want);
+      if (err > 1800.0) err = 3600.0 - err;
+      worst = std::max(worst, err);
+    }
+  }
+  for (int16_t v : {int16_t{1}, int16_t{-1}, int16_t{32767}, int16_t{-32767}}) {
+    EXPECT_EQ(0u, wf_arith_bearing(0, v > 0 ? v : static_cast<int16_t>(-v)));
+    EXPECT_EQ(v > 0 ? 900u : 2700u, wf_arith_bearing(v, 0));
+    EXPECT_EQ(1800u, wf_arith_bearing(0, static_cast<int16_t>(v > 0 ? -v : v)));
+    EXPECT_EQ(v > 0 ? 450u : 3150u, wf_arith_bearing(v, v > 0 ? v : static_cast<int16_t>(-v)));
+  }
+  EXPECT_LT(worst, 0.62);
+  EXPECT_GT(worst, 0.3);  // rounded to ddeg: the bound is the real one
+}
+
+// x / 1024 truncated toward zero, clamped to +-WF_POINT_MAX_MM (oracle),
+// for every x around the clamp and zero and a random sample elsewhere.
+int16_t old_q10_mm(int32_t x) {
+  const int64_t q = static_cast<int64_t>(x) / 1024;  // C++: truncates toward zero
+  if (q > WF_POINT_MAX_MM) return WF_POINT_MAX_MM;
+  if (q < -WF_POINT_MAX_MM) return -WF_POINT_MAX_MM;
+  return static_cast<int16_t>(q);
+}
+TEST(WallfollowArith, Q10MmEqualsTheTruncatedQuotient) {
+  const int32_t edge = (WF_POINT_MAX_MM + 1) * 1024;
+  for (int32_t x = -edge - 4096; x <= edge + 4096; ++x)
+    ASSERT_EQ(old_q10_mm(x), wf_arith_q10_mm(x)) << x;
+  Rng g(21);
+  for (int i = 0; i < 1000000; ++i) {
+    const auto x = static_cast<int32_t>(uni(g, 0, 0xFFFFFFFFu));
+    ASSERT_EQ(old_q10_mm(x), wf_arith_q10_mm(x)) << x;
+  }
+  for (int32_t x : {INT32_MIN, INT32_MIN + 1, INT32_MAX, INT32_MAX - 1})
+    ASSERT_EQ(old_q10_mm(x), wf_arith_q10_mm(x)) << x;
+}
+
+// acc + ds * ((h c + 8192) >> 14) with an arithmetic shift, wrapping as
+// int32 (oracle, in 64 bits).
+int32_t old_pose_add(int32_t acc, int16_t ds, uint16_t h, int16_t c) {
+  const int64_t hc = static_cast<int64_t>(h) * c + 8192;
+  const int64_t step = hc >= 0 ? hc / 16384 : -((-hc + 16383) / 16384);  // floor
+  const int64_t sum = static_cast<int64_t>(acc) + ds * step;
+  return static_cast<int32_t>(static_cast<uint32_t>(static_cast<uint64_t>(sum)));
+}
+// Every component c with the small travels a tick has (1-8 half ticks,
+// both signs) and the product path's edges, for the default and extreme
+// half ticks; then random operands over the whole domain.
+TEST(WallfollowArith, PoseAddEqualsTheRoundedProduct) {
+  for (uint16_t h : {uint16_t{3318}, uint16_t{1}, uint16_t{65535}}) {
+    for (int c = -16384; c <= 16384; ++c) {
+      for (int ds : {1, 2, 3, 4, 5, 8, 16383, -1, -2, -3, -4, -5, -8, -16383}) {
+        const int32_t acc = c * 977 - 123456;
+        const auto ads = static_cast<uint16_t>(ds < 0 ? -ds : ds);
+        ASSERT_EQ(old_pose_add(acc, static_cast<int16_t>(ds), h, static_cast<int16_t>(c)),
+                  wf_arith_pose_add(acc, ads, ds < 0, h, static_cast<int16_t>(c)))
+            << "h " << h << " c " << c << " ds " << ds;
+      }
+    }
+  }
+  Rng g(34);
+  for (int i = 0; i < 2000000; ++i) {
+    const auto acc = static_cast<int32_t>(uni(g, 0, 0xFFFFFFFFu));
+    const auto ads = static_cast<uint16_t>(uni(g, 1, 16383));
+    const bool neg = uni(g, 0, 1) != 0;
+    const auto h = static_cast<uint16_t>(uni(g, 0, 65535));
+    const auto c = static_cast<int16_t>(static_cast<int32_t>(uni(g, 0, 32768)) - 16384);
+    const auto ds = static_cast<int16_t>(neg ? -ads : ads);
+    ASSERT_EQ(old_pose_add(acc, ds, h, c), wf_arith_pose_add(acc, ads, neg, h, c))
+        << acc << " " << ds << " " << h << " " << c;
+  }
+}
+
+}  // namespace
