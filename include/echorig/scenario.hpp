@@ -201,6 +201,8 @@ struct ControllerConfig {
   double guard_turn_deg = 45.0;     // deg: Step 3's front-guard turn on the spot goes
                                     // on until the heading has turned this far since
                                     // U1/U2 last heard the edge; 0: the tick hold alone
+  double side_guard = 0.07;         // m: Steps 1/4's drive on: U3 (wall side) closer is a
+                                    // hit, U4 closer swings the scan away; 0: off (paper)
 };
 
 // ---------------------------------------------------------------- sim

@@ -174,6 +174,7 @@ void set_beyond_paper(const Scenario& sc, wf_params_t& p) {
   p.scan_ddeg = fixed<uint16_t>(c.scan_deg, 10.0);
   p.blind_arc_mm = fixed<uint16_t>(c.blind_arc, 1000.0);
   p.guard_turn_ddeg = fixed<uint16_t>(c.guard_turn_deg, 10.0);
+  p.side_guard_mm = fixed<uint16_t>(c.side_guard, 1000.0);
 }
 
 }  // namespace

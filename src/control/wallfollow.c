@@ -416,7 +416,8 @@ static const wf_params_t wf_defaults WF_FLASH = {
     400,     /* turn_v2 */
     WF_DEFAULT_SCAN_DDEG, /* scan_ddeg */
     WF_DEFAULT_BLIND_ARC_MM, /* blind_arc_mm */
-    WF_DEFAULT_GUARD_TURN_DDEG /* guard_turn_ddeg */
+    WF_DEFAULT_GUARD_TURN_DDEG, /* guard_turn_ddeg */
+    WF_DEFAULT_SIDE_GUARD_MM /* side_guard_mm */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -446,7 +447,7 @@ static int wf_speed_ok(int16_t v, int16_t lo) { return v >= lo && v <= 10000; }
 
 static int wf_extra_check(const wf_params_t *p) {
   if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u ||
-      p->blind_arc_mm > 1000u)
+      p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u)
     return WF_EPARAM_DISTANCE;
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
   if (p->goal > WF_GOAL_LINE || (p->goal != WF_GOAL_AREA && !WF_POINT_GOAL))
@@ -691,6 +692,15 @@ WF_NOINLINE static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *
   return hi < s->echo_safe_us || lo < s->echo_guard_us;
 }
 
+/* Side guard: the front side sonar on the wall side (other = 0) or on the
+ * other side (other = 1) closer than side_guard_mm (echo_side_us is 0 when
+ * off, and WF_NO_ECHO is never below it). */
+static int wf_side_close(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                         uint8_t other) {
+  uint8_t u3 = (uint8_t)((p->wall_side == WF_SIDE_RIGHT) != (other != 0u));
+  return in->echo_us[u3 ? WF_U3 : WF_U4] < s->echo_side_us;
+}
+
 /* ------------------------------------------------------------ steps */
 
 /* Internal flag bits of wf_state_t.flags2. */
@@ -734,6 +744,7 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   /* range <= gate <=> range < gate + 1 */
   s->echo_gate_us = p->gate_mm ? (uint16_t)(wf_echo_for(p->gate_mm + 1u, c) - 1u) : 0xFFFFu;
   s->echo_guard_us = p->front_guard_mm ? wf_echo_for(p->front_guard_mm, c) : 0u;
+  s->echo_side_us = p->side_guard_mm ? wf_echo_for(p->side_guard_mm, c) : 0u;
   s->mm_recip = c >= 11u ? (uint16_t)wf_udiv(655360UL, c) : 0u; /* < 2^16 */
   s->leave_az_ddeg =
       wf_angle_add(p->target_az_ddeg, p->wall_side == WF_SIDE_RIGHT ? 900 : -900);
@@ -914,6 +925,16 @@ static int16_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t 
                           int16_t err, int16_t hold) {
   int16_t a = (int16_t)p->scan_ddeg, v = p->step2_v2_mrad_s;
   uint8_t f = s->flags2;
+  /* a face close beside on the side away from the wall side: swing away
+   * from it (Step 2 turns toward that side, so it cannot be a hit) */
+  if (wf_side_close(s, p, in, 1)) {
+    if (p->wall_side == WF_SIDE_RIGHT) {
+      s->flags2 = (uint8_t)(f | WF_G_SCAN_R);
+      return (int16_t)-v;
+    }
+    s->flags2 = (uint8_t)(f & ~WF_G_SCAN_R);
+    return v;
+  }
   /* something ahead within the gate: hold the heading, so that Eq. 6
    * meets it square (and Step 2 starts as the paper's does) */
   if (in->echo_us[WF_U1] < s->echo_gate_us || in->echo_us[WF_U2] < s->echo_gate_us)
@@ -1013,11 +1034,13 @@ static void wf_drive_to_target(wf_state_t *s, const wf_params_t *p,
   wf_drive(s, p, p->step1_v1_mrad_s, v2, step, out);
 }
 
-/* Step 1 and Step 4's drive on: an obstacle ahead is a hit (Eq. 6), else
- * toward the target. */
+/* Step 1 and Step 4's drive on: an obstacle ahead is a hit (Eq. 6), and
+ * so is one close beside on the wall side (side guard: a face met at a
+ * shallow angle converges on the body's side unheard by U1/U2; Step 2 then
+ * turns away from it and follows it), else toward the target. */
 static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                   const wf_goal_t *g, uint8_t step, wf_output_t *out) {
-  if (wf_obstacle_ahead(s, in)) {
+  if (wf_obstacle_ahead(s, in) || wf_side_close(s, p, in, 0)) {
     wf_hit(s, p, g, out);
   } else if (WF_IS_POINT(p)) {
     wf_approach(s, p, in, g, step, out);

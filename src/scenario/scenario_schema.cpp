@@ -487,6 +487,11 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "this far since U1/U2 last heard something within front_guard (and at least 8 "
         "ticks), so that a face ahead that U1/U2 lose past their specular limit comes "
         "within U3/U4's beam; 0: the 8-tick hold alone");
+  t.add("side_guard", &C::side_guard, number("m", closed(0.0, 4.0)),
+        "Steps 1 and 4's drive on: the wall-side front side sonar (U3; U4 with wall_side "
+        "left) closer than this is a hit (a face converging on the body's side, unheard by "
+        "U1/U2), and the other side's closer than this swings the scan away from it; 0: off "
+        "(the paper)");
   t.rule("gate_margin < 0 or safe_D + gate_margin <= 4 m (the core's gate in uint16 mm)",
          [](const Checker& c, const std::string& k, const ControllerConfig& cc) {
            if (cc.gate_margin >= 0.0 && !(cc.safe_D + cc.gate_margin <= 4.0))

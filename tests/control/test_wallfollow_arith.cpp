@@ -84,6 +84,7 @@ void old_params_default(wf_params_t* p) {
   p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
   p->blind_arc_mm = WF_DEFAULT_BLIND_ARC_MM;
   p->guard_turn_ddeg = WF_DEFAULT_GUARD_TURN_DDEG;
+  p->side_guard_mm = WF_DEFAULT_SIDE_GUARD_MM;
 }
 
 // wf_echo_for as it divided before (oracle).
@@ -178,6 +179,7 @@ TEST(WallfollowArith, InitDerivesTheOracleValues) {
     p.safe_D_mm = static_cast<uint16_t>(uni(g, 1, 4000));
     p.gate_mm = static_cast<uint16_t>(uni(g, 0, 1) ? uni(g, 0, 4000) : 0);
     p.front_guard_mm = static_cast<uint16_t>(uni(g, 0, 1) ? uni(g, 0, 4000) : 0);
+    p.side_guard_mm = static_cast<uint16_t>(uni(g, 0, 1) ? uni(g, 0, 4000) : 0);
     p.wheel_radius_um = static_cast<uint16_t>(uni(g, 1000, 65535));
     p.half_track_um = static_cast<uint16_t>(uni(g, 1000, 65535));
     wf_state_t s;
@@ -188,6 +190,7 @@ TEST(WallfollowArith, InitDerivesTheOracleValues) {
     EXPECT_EQ(p.gate_mm ? static_cast<uint16_t>(old_echo_for(p.gate_mm + 1u, c) - 1u) : 0xFFFFu,
               s.echo_gate_us);
     EXPECT_EQ(p.front_guard_mm ? old_echo_for(p.front_guard_mm, c) : 0u, s.echo_guard_us);
+    EXPECT_EQ(p.side_guard_mm ? old_echo_for(p.side_guard_mm, c) : 0u, s.echo_side_us);
     EXPECT_EQ(c >= 11u ? static_cast<uint16_t>(655360u / c) : 0u, s.mm_recip);
     const uint32_t k = (static_cast<uint32_t>(p.half_track_um) << 13) / p.wheel_radius_um;
     ASSERT_EQ(k < 26000u ? k : 0u, s.k2br_q12) << p.half_track_um << " " << p.wheel_radius_um;

@@ -294,6 +294,30 @@ TEST_F(Beyond, FrontGuardTurnGoesOnForGuardTurn) {
   EXPECT_EQ(step(input(1800)).v1_mrad_s, p.step3_v1_mrad_s);
 }
 
+// Steps 1 and 4's drive on: U3 (the wall side) closer than side_guard is a
+// hit; U4 closer swings the scan away from it (to the right); 0: neither.
+TEST_F(Beyond, SideGuardHitsOnTheWallSideAndSwingsAwayFromTheOther) {
+  ASSERT_GT(p.side_guard_mm, 0u);
+  ASSERT_GT(p.scan_ddeg, 0u);
+  const uint16_t close = static_cast<uint16_t>(cm(p.side_guard_mm / 10.0 - 1.0));
+  init();
+  EXPECT_EQ(step(input(0, kNo, kNo, cm(p.side_guard_mm / 10.0 + 1.0))).step, WF_STEP_TO_TARGET);
+  wf_output_t o = step(input(0, kNo, kNo, close));
+  EXPECT_EQ(o.step, WF_STEP_ALIGN);
+  EXPECT_TRUE(o.events & WF_EVENT_HIT);
+  init();
+  wf_input_t in = input(0);
+  in.echo_us[WF_U4] = close;
+  for (int k = 0; k < 3; ++k) {
+    o = step(in);
+    EXPECT_EQ(o.step, WF_STEP_TO_TARGET);
+    EXPECT_EQ(o.v2_mrad_s, -p.step2_v2_mrad_s) << k;  // right, away from U4's face
+  }
+  p.side_guard_mm = 0;
+  init();
+  EXPECT_EQ(step(input(0, kNo, kNo, close)).step, WF_STEP_TO_TARGET);
+}
+
 // Area goal, Step 4's turn toward the target: the obstacle just left, still
 // ahead of both beams, is a new hit (paper: the turn goes on blind).
 TEST_F(Beyond, AreaStep4TurnHearsEq6) {

@@ -43,6 +43,7 @@ void paper_mode(wf_params_t& p) {
   p.scan_ddeg = 0;
   p.blind_arc_mm = 0;
   p.guard_turn_ddeg = 0;
+  p.side_guard_mm = 0;
   p.goal = WF_GOAL_AREA;
 }
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");

@@ -110,6 +110,7 @@ wf_params_t random_params(Rng& g) {
   p.scan_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 900) : 0);
   p.blind_arc_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 1000) : 0);
   p.guard_turn_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 1800) : 0);
+  p.side_guard_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   return p;
 }
 

@@ -278,6 +278,7 @@ uint8_t hil_pack_params(const wf_params_t *prm, const hil_link_params_t *link,
       p = put_u16(p, prm->scan_ddeg);
       p = put_u16(p, prm->blind_arc_mm);
       p = put_u16(p, prm->guard_turn_ddeg);
+      p = put_u16(p, prm->side_guard_mm);
       break;
     case HIL_PARAMS_LINK:
       if (link == NULL) {
@@ -582,6 +583,7 @@ static void unpack_ext(const uint8_t *p, wf_params_t *prm) {
   prm->scan_ddeg = get_u16(p + 20);
   prm->blind_arc_mm = get_u16(p + 22);
   prm->guard_turn_ddeg = get_u16(p + 24);
+  prm->side_guard_mm = get_u16(p + 26);
 }
 
 static int unpack_link(const uint8_t *p, hil_link_params_t *link) {

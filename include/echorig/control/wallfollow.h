@@ -133,6 +133,13 @@ typedef struct {
                                  (the two beams leave the faces 35-55 deg
                                  off the heading unheard); 0..1800, 0 = the
                                  tick hold alone */
+  uint16_t side_guard_mm;     /* Steps 1 and 4's drive on: the wall-side
+                                 front side sonar (U3; U4 with the obstacle
+                                 on the left) closer than this is a hit (a
+                                 face converging on the body's side, which
+                                 U1/U2 cannot hear), and the other side's
+                                 closer than this swings the scan away from
+                                 it; 0..4000, 0 = off (paper) */
 } wf_params_t;
 
 /* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
@@ -246,6 +253,7 @@ typedef struct {
 #define WF_DEFAULT_SCAN_DDEG 200u           /* +-20 deg */
 #define WF_DEFAULT_BLIND_ARC_MM 20u
 #define WF_DEFAULT_GUARD_TURN_DDEG 450u     /* 45 deg */
+#define WF_DEFAULT_SIDE_GUARD_MM 70u
 
 /* The core's memory between ticks. Opaque in spirit: only wf_* touch it.
  * Fixed size (no padding, host and AVR), no pointers. The first block is
@@ -284,8 +292,7 @@ typedef struct {
   int16_t target_x_mm, target_y_mm; /* pose goals' target point (wf_init) */
   uint16_t guard_left_ddeg;  /* Step 3: turn the front guard's hold still
                                 needs (guard_turn_ddeg) */
-  uint8_t spare[2];          /* keeps the struct free of padding (the
-                                equivalence tests compare every byte) */
+  uint16_t echo_side_us;     /* echo < this <=> range < side_guard_mm (0 off) */
 } wf_state_t;
 
 /* The paper's parameters (Table 1, section 5) and this project's defaults

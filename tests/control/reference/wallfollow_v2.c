@@ -329,6 +329,7 @@ void wf_params_default(wf_params_t *p) {
   p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
   p->blind_arc_mm = WF_DEFAULT_BLIND_ARC_MM;
   p->guard_turn_ddeg = WF_DEFAULT_GUARD_TURN_DDEG;
+  p->side_guard_mm = WF_DEFAULT_SIDE_GUARD_MM;
 }
 
 /* ------------------------------------------------------------ checks */
@@ -347,7 +348,7 @@ static int wf_speed_ok(int16_t v, int16_t lo) { return v >= lo && v <= 10000; }
 
 static int wf_extra_check(const wf_params_t *p) {
   if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u ||
-      p->blind_arc_mm > 1000u)
+      p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u /* (later behaviour) */)
     return WF_EPARAM_DISTANCE;
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
   if (p->goal != WF_GOAL_AREA && (p->goal != WF_GOAL_POINT || !WF_POINT_GOAL))
@@ -597,6 +598,7 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   /* range <= gate <=> range < gate + 1 */
   s->echo_gate_us = p->gate_mm ? (uint16_t)(wf_echo_for(p->gate_mm + 1u, c) - 1u) : 0xFFFFu;
   s->echo_guard_us = p->front_guard_mm ? wf_echo_for(p->front_guard_mm, c) : 0u;
+  s->echo_side_us = p->side_guard_mm ? wf_echo_for(p->side_guard_mm, c) : 0u; /* (later) */
   s->mm_recip = c >= 11u ? (uint16_t)(655360UL / c) : 0u;
   s->leave_az_ddeg =
       wf_angle_add(p->target_az_ddeg, p->wall_side == WF_SIDE_RIGHT ? 900 : -900);
@@ -716,6 +718,17 @@ static uint32_t wf_to_target(const wf_state_t *s, const wf_params_t *p, int16_t 
  * something within the gate.) */
 static int32_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           int16_t err, int32_t hold) {
+  /* (later behaviour: the side guard swings the scan away from a face close
+   * beside on the side away from the wall side) */
+  uint16_t other = in->echo_us[p->wall_side == WF_SIDE_RIGHT ? WF_U4 : WF_U3];
+  if (other < s->echo_side_us) {
+    if (p->wall_side == WF_SIDE_RIGHT) {
+      s->flags2 |= WF_G_SCAN_R;
+      return -(int32_t)p->step2_v2_mrad_s;
+    }
+    s->flags2 = (uint8_t)(s->flags2 & ~WF_G_SCAN_R);
+    return p->step2_v2_mrad_s;
+  }
   if (in->echo_us[WF_U1] < s->echo_gate_us || in->echo_us[WF_U2] < s->echo_gate_us)
     return hold;
   if (err >= (int16_t)p->scan_ddeg) s->flags2 |= WF_G_SCAN_R;
@@ -803,7 +816,9 @@ static void wf_drive_to_target(wf_state_t *s, const wf_params_t *p,
  * toward the target. */
 static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, int16_t dx,
                   int16_t dy, uint32_t d2, uint8_t step, wf_output_t *out) {
-  if (wf_obstacle_ahead(s, in)) {
+  /* (later behaviour: the side guard, a face close beside on the wall side) */
+  uint16_t wall = in->echo_us[p->wall_side == WF_SIDE_RIGHT ? WF_U3 : WF_U4];
+  if (wf_obstacle_ahead(s, in) || wall < s->echo_side_us) {
     wf_hit(s, p, out);
   } else if (WF_IS_POINT(p)) {
     wf_approach(s, p, in, dx, dy, d2, step, out);
