@@ -18,6 +18,8 @@ set:
   controller.max_hits: 0
   controller.scan_deg: 0
   controller.blind_arc: 0
+  controller.guard_turn_deg: 0
+  controller.side_guard: 0
 families:
   - name: open
     generate:
