@@ -850,7 +850,9 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   if (ds == 0) return;
   neg = ds < 0;
   ads = (uint16_t)(neg ? -ds : ds);
-  az = wf_angle_add(in->azimuth_ddeg, (int16_t)(-(daz / 2)));
+  /* the azimuth is valid (0..3599) and |daz / 2| <= 900: one wrap at most */
+  az = (uint16_t)(in->azimuth_ddeg - (uint16_t)(daz / 2));
+  if (az >= 3600u) az = (uint16_t)(az + (daz > 0 ? 3600u : (uint16_t)-3600));
   for (i = 0; i < 2u; ++i) { /* east: sin az; north: cos az = sin(az + 90 deg) */
     int32_t *acc = i ? &s->y_q10 : &s->x_q10;
     *acc = wf_pose_add(*acc, ads, neg, p->half_tick_q10, wf_sine(az));
