@@ -198,6 +198,11 @@ struct ControllerConfig {
                                     // of last side range + blind_arc about the
                                     // vertex, none in once the front guard hears
                                     // something; 0: off (paper: v2_limit)
+  bool lost_leave = true;           // Step 3 lost the wall: leave toward the
+                                    // target; false: safe stop (paper)
+  bool loop_leave = true;           // point/line goals: once round the obstacle,
+                                    // the hit-target line met again is a leave
+                                    // even if not closer; false: off (Bug2)
 };
 
 // ---------------------------------------------------------------- sim

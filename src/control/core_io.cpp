@@ -173,6 +173,8 @@ void set_beyond_paper(const Scenario& sc, wf_params_t& p) {
   p.turn_v2_mrad_s = fixed<int16_t>(c.turn_v2, 1000.0);
   p.scan_ddeg = fixed<uint16_t>(c.scan_deg, 10.0);
   p.blind_arc_mm = fixed<uint16_t>(c.blind_arc, 1000.0);
+  p.lost_leave = c.lost_leave ? 1u : 0u;
+  p.loop_leave = c.loop_leave ? 1u : 0u;
 }
 
 }  // namespace

@@ -381,7 +381,9 @@ static const wf_params_t wf_defaults WF_FLASH = {
     3318u,   /* half_tick_q10: pi * 33 mm / 32 ticks, * 1024 */
     400,     /* turn_v2 */
     WF_DEFAULT_SCAN_DDEG, /* scan_ddeg */
-    WF_DEFAULT_BLIND_ARC_MM /* blind_arc_mm */
+    WF_DEFAULT_BLIND_ARC_MM, /* blind_arc_mm */
+    WF_DEFAULT_LOST_LEAVE, /* lost_leave */
+    WF_DEFAULT_LOOP_LEAVE  /* loop_leave */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -674,6 +676,7 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
   s->side_min_mm = WF_NONE16;
   s->e_prev_mm = 0;
   s->lost_ticks = 0;
+  s->loop_ddeg = 0;
   s->flags = (uint8_t)(s->flags & ~(WF_F_E_PREV | WF_F_DRIVE));
   s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD));
 }
@@ -1005,12 +1008,48 @@ static void wf_step_align(wf_state_t *s, const wf_params_t *p, const wf_input_t 
   wf_turn_away(s, p, in, p->step2_v1_mrad_s, WF_STEP_ALIGN, out);
 }
 
+/* Pose goals, Step 3 once round the obstacle (a net turn of 360 deg)
+ * without meeting the H-T line closer to T: the line does not run through
+ * the obstacle (it was hit at its flank, or the line only touches it), and
+ * Bug2 would follow it for good. Leave where T lies square to the heading on
+ * the side away from the obstacle (the paper's leave rule, on the bearing
+ * of T instead of target_az): every turn round a convex obstacle passes
+ * that heading, and driving toward T from there moves straight away from
+ * the face just followed. */
+static int wf_loop_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                        int16_t daz, const wf_goal_t *g) {
+  s->loop_ddeg += daz;
+  if (s->loop_ddeg < 3600 && s->loop_ddeg > -3600) return 0;
+  return wf_heading_reached(s, p, in->azimuth_ddeg,
+                            wf_angle_add(wf_goal_bearing(g),
+                                         p->wall_side == WF_SIDE_RIGHT ? 900 : -900));
+}
+
 /* Step 3's end: the paper's leave heading (area goal) or the H-T line
  * (point goal). */
 static int wf_follow_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
-                          const wf_goal_t *g) {
-  if (WF_HAS_POSE(p)) return wf_line_met(s, p, g);
+                          int16_t daz, const wf_goal_t *g) {
+  if (WF_HAS_POSE(p)) return wf_line_met(s, p, g) || (p->loop_leave && wf_loop_done(s, p, in, daz, g));
   return wf_heading_reached(s, p, in->azimuth_ddeg, s->leave_az_ddeg);
+}
+
+/* Step 3 lost the wall (both side sonars silent for a whole turn or
+ * WF_LOST_MAX_TICKS): nothing within the gate is left to follow (a vertex
+ * hit head-on that no side sonar hears). With lost_leave the robot goes on
+ * toward the target as after Step 4's turn (the heading hold or the
+ * approach turns the shorter way: no face is beside it to turn away from);
+ * Eq. 6 starts Step 2 again if the obstacle is still in the way, bounded by
+ * max_hits. Otherwise the safe stop. */
+static void wf_lost(wf_state_t *s, const wf_params_t *p, wf_output_t *out) {
+  if (!p->lost_leave) {
+    wf_enter(s, WF_STEP_STOPPED);
+    wf_output_stop(out);
+    return;
+  }
+  wf_enter(s, WF_STEP_LEAVE);
+  s->flags |= WF_F_DRIVE;
+  out->events |= WF_EVENT_LEAVE;
+  wf_stop_in_step(WF_STEP_LEAVE, out);
 }
 
 /* Eq. 8's four cases on the rear (r) and front (f) ranges: e_k and the
@@ -1065,7 +1104,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
   uint8_t pair2; /* Eq. 8's second gain pair */
   int32_t e, de, v2;
 
-  if (wf_follow_done(s, p, in, g)) {
+  if (wf_follow_done(s, p, in, daz, g)) {
     wf_enter(s, WF_STEP_LEAVE);
     out->events |= WF_EVENT_LEAVE;
     wf_stop_in_step(WF_STEP_LEAVE, out); /* "the robot stops and rotates" */
@@ -1075,8 +1114,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
     s->turned_ddeg = wf_add_turn(s->turned_ddeg, daz);
     if (s->lost_ticks < 0xFFFFu) ++s->lost_ticks;
     if (s->turned_ddeg > WF_LOST_TURN_DDEG || s->lost_ticks > WF_LOST_MAX_TICKS) {
-      wf_enter(s, WF_STEP_STOPPED); /* the wall is lost: safe stop */
-      wf_output_stop(out);
+      wf_lost(s, p, out);
       return;
     }
     if (p->blind_v2_mrad_s) lim = (int16_t)p->blind_v2_mrad_s;

@@ -482,6 +482,15 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "the wall no tighter than a circle of radius last U5/U6 range + blind_arc (about the "
         "vertex), and not at all once the front guard has heard something in that turn; 0: "
         "off (the paper: v2_limit, or blind_v2)");
+  t.add("lost_leave", &C::lost_leave, CodecPtr<bool>(std::make_shared<Boolean>()),
+        "Step 3 lost the wall (both side sonars silent for a whole turn or 300 ticks): go on "
+        "toward the target as after Step 4's turn (Eq. 6 again if the obstacle is still in "
+        "the way, bounded by max_hits); false: safe stop (the paper's core)");
+  t.add("loop_leave", &C::loop_leave, CodecPtr<bool>(std::make_shared<Boolean>()),
+        "point and line goals: once Step 3 has turned a whole circle round the obstacle "
+        "without meeting the hit-target line closer to the target, leave where the target "
+        "lies square to the heading, away from the obstacle (the line misses it: it was hit "
+        "at its flank); false: follow on (Bug2)");
   t.rule("gate_margin < 0 or safe_D + gate_margin <= 4 m (the core's gate in uint16 mm)",
          [](const Checker& c, const std::string& k, const ControllerConfig& cc) {
            if (cc.gate_margin >= 0.0 && !(cc.safe_D + cc.gate_margin <= 4.0))

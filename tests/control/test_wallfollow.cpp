@@ -518,7 +518,10 @@ TEST_F(Core, NoEchoEverywhereInStep2TurnsBoundedThenStops) {
 }
 
 TEST_F(Core, NoEchoEverywhereInStep3EndsInAStop) {
-  // Compass stuck (robot not turning): stop after WF_LOST_MAX_TICKS.
+  // Compass stuck (robot not turning): stop after WF_LOST_MAX_TICKS (the
+  // paper-side core: lost_leave off).
+  p.lost_leave = 0;
+  wf_init(&s, &p);
   int az = to_follow();
   int k = 0;
   for (; k < 1000; ++k) {
@@ -533,6 +536,26 @@ TEST_F(Core, NoEchoEverywhereInStep3EndsInAStop) {
   }
   EXPECT_EQ(k, static_cast<int>(WF_LOST_MAX_TICKS));
   EXPECT_TRUE(is_stop(step(input(static_cast<uint16_t>(az), kNo, kNo, cm(10), kNo, cm(10)))));
+}
+
+TEST_F(Core, LostWallInStep3GoesOnTowardTheTargetWithLostLeave) {
+  // The default lost_leave: after WF_LOST_MAX_TICKS without a side echo the
+  // robot leaves (one stop tick, LEAVE) and drives on toward the target at
+  // once, without Step 4's turn away; an obstacle ahead is a hit again.
+  ASSERT_NE(p.lost_leave, 0);
+  const uint16_t az = to_follow(3000);  // Step 3 heading about 290 deg
+  wf_output_t o{};
+  for (uint32_t k = 0; k <= WF_LOST_MAX_TICKS; ++k) o = step(input(az));
+  EXPECT_EQ(o.step, WF_STEP_LEAVE);
+  EXPECT_TRUE(o.events & WF_EVENT_LEAVE);
+  EXPECT_TRUE(is_stop(o));
+  o = step(input(az));
+  EXPECT_EQ(o.step, WF_STEP_LEAVE);
+  EXPECT_EQ(o.v1_mrad_s, p.step1_v1_mrad_s);  // Step 1's drive, not Step 2's turn
+  EXPECT_LT(o.v2_mrad_s, 0);  // toward target_az 0: right, the shorter way (not away)
+  o = step(input(az, cm(20), cm(20)));
+  EXPECT_TRUE(o.events & WF_EVENT_HIT);
+  EXPECT_EQ(o.step, WF_STEP_ALIGN);
 }
 
 TEST_F(Core, NoEchoEverywhereInStep3SpinningEndsInStopOrLeave) {

@@ -79,6 +79,8 @@ void old_params_default(wf_params_t* p) {
   p->turn_v2_mrad_s = 400;
   p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
   p->blind_arc_mm = WF_DEFAULT_BLIND_ARC_MM;
+  p->lost_leave = WF_DEFAULT_LOST_LEAVE;
+  p->loop_leave = WF_DEFAULT_LOOP_LEAVE;
 }
 
 // wf_echo_for as it divided before (oracle).

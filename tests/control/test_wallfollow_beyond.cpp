@@ -292,4 +292,50 @@ TEST_F(Beyond, LineGoalLeavesOnTheLineFromHAlongTheHeading) {
   EXPECT_TRUE(o.events & WF_EVENT_LEAVE);
 }
 
+// An obstacle hit at its flank: Step 3 goes round it without ever meeting
+// the H-T line again (here: turning on the spot west of the line). Bug2
+// follows on for good; with loop_leave, once the net turn is a whole circle,
+// the robot leaves where T lies square to the heading on the side away from
+// the obstacle (the obstacle on the right: heading = bearing of T + 90 deg).
+TEST_F(Beyond, PointGoalLeavesAfterAWholeTurnWithoutTheLine) {
+  for (int loop = 0; loop <= 1; ++loop) {
+    SetUp();
+    p.goal = WF_GOAL_POINT;  // T (0, 2.8 m) from the start
+    p.half_tick_q10 = 1024;  // a half tick = 1 mm
+    p.loop_leave = static_cast<uint8_t>(loop);
+    init();
+    int32_t ticks = 0;
+    auto drive = [&](uint16_t az, int mm) {
+      const uint16_t side = s.step == WF_STEP_FOLLOW ? cm(10) : kNo;
+      wf_input_t in = input(az, kNo, kNo, side, side);
+      ticks += mm;
+      in.left_ticks = in.right_ticks = ticks;
+      return step(in);
+    };
+    drive(0, 0);
+    drive(0, 50);
+    wf_input_t hit = input(0, cm(20), cm(20));
+    hit.left_ticks = hit.right_ticks = ticks;
+    ASSERT_TRUE(step(hit).events & WF_EVENT_HIT);  // H at y = 0.1 m
+    s.step = WF_STEP_FOLLOW;  // (Step 2 skipped: only the leave rule is tested)
+    drive(2700, 0);
+    EXPECT_EQ(drive(2700, 50).step, WF_STEP_FOLLOW);  // 0.1 m west of the line
+    // Turn clockwise on the spot, 10 deg a tick from west: the leave heading
+    // (about 92 deg) is first passed at tick 19 (190 deg turned), then at
+    // tick 55 (550 deg); only the second may leave, and only with loop_leave.
+    int az = 2700, left_at = -1;
+    for (int k = 1; k <= 60 && left_at < 0; ++k) {
+      az = (az + 100) % 3600;
+      const wf_output_t o = drive(static_cast<uint16_t>(az), 0);
+      if (o.events & WF_EVENT_LEAVE) left_at = k;
+      else ASSERT_EQ(o.step, WF_STEP_FOLLOW) << k;
+    }
+    if (loop) {
+      EXPECT_EQ(left_at, 19 + 36);
+    } else {
+      EXPECT_EQ(left_at, -1);
+    }
+  }
+}
+
 }  // namespace

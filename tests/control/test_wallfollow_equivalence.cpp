@@ -22,7 +22,7 @@
 
 namespace {
 
-static_assert(sizeof(wf_state_t) == 56, "wf_state_t has no padding to compare");
+static_assert(sizeof(wf_state_t) == 60, "wf_state_t has no padding to compare");
 // The paper's state: the fields the reference core knows (wf_state_t's
 // first block); the rest is derived or the point goal's.
 constexpr size_t kPaperState = offsetof(wf_state_t, echo_safe_us);
@@ -42,6 +42,8 @@ void paper_mode(wf_params_t& p) {
   p.front_guard_mm = 0;
   p.scan_ddeg = 0;
   p.blind_arc_mm = 0;
+  p.lost_leave = 0;
+  p.loop_leave = 0;
   p.goal = WF_GOAL_AREA;
 }
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");

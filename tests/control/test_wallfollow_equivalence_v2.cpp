@@ -19,7 +19,7 @@
 
 namespace {
 
-static_assert(sizeof(wf_state_t) == 56, "wf_state_t has no padding to compare");
+static_assert(sizeof(wf_state_t) == 60, "wf_state_t has no padding to compare");
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");
 
 using Rng = std::mt19937_64;
@@ -106,6 +106,8 @@ wf_params_t random_params(Rng& g) {
   p.turn_v2_mrad_s = static_cast<int16_t>(pick(g, 1, 10000));
   p.scan_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 900) : 0);
   p.blind_arc_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 1000) : 0);
+  p.lost_leave = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
+  p.loop_leave = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
   return p;
 }
 
@@ -169,6 +171,7 @@ wf_state_t random_state(Rng& g, const wf_params_t& p) {
   s.hit_d2 = static_cast<uint32_t>(pick(g, 0, 2048LL * 1024 * 1024));
   s.flags2 = static_cast<uint8_t>(uni(g, 0, 7));
   s.hits = static_cast<uint8_t>(pick(g, 0, 255));
+  s.loop_ddeg = static_cast<int32_t>(uni(g, 0, 1) ? pick(g, -4000, 4000) : pick(g, -100000, 100000));
   return s;
 }
 

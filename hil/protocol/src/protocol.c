@@ -277,6 +277,8 @@ uint8_t hil_pack_params(const wf_params_t *prm, const hil_link_params_t *link,
       p = put_i16(p, prm->turn_v2_mrad_s);
       p = put_u16(p, prm->scan_ddeg);
       p = put_u16(p, prm->blind_arc_mm);
+      p = put_u8(p, prm->lost_leave);
+      p = put_u8(p, prm->loop_leave);
       break;
     case HIL_PARAMS_LINK:
       if (link == NULL) {
@@ -580,6 +582,8 @@ static void unpack_ext(const uint8_t *p, wf_params_t *prm) {
   prm->turn_v2_mrad_s = get_i16(p + 18);
   prm->scan_ddeg = get_u16(p + 20);
   prm->blind_arc_mm = get_u16(p + 22);
+  prm->lost_leave = p[24];
+  prm->loop_leave = p[25];
 }
 
 static int unpack_link(const uint8_t *p, hil_link_params_t *link) {

@@ -124,6 +124,15 @@ typedef struct {
                                  heard something in that turn (the next face,
                                  met at a steep angle); 0..1000, 0 = off
                                  (paper: v2_limit / blind_v2) */
+  uint8_t lost_leave;         /* Step 3 lost the wall (WF_LOST_*): nonzero =
+                                 go on toward the target as after Step 4's
+                                 turn (Eq. 6 starts over if the obstacle is
+                                 still in the way); 0 = safe stop (paper) */
+  uint8_t loop_leave;         /* pose goals: once Step 3 has turned a whole
+                                 circle without meeting the H-T line closer
+                                 to T, leave where T lies square to the
+                                 heading away from the obstacle; 0 = off
+                                 (Bug2: follow on) */
 } wf_params_t;
 
 /* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
@@ -186,7 +195,8 @@ typedef struct {
  * toward the wall is limited to v2_limit / WF_BLIND_TURN_DIV. This keeps
  * both beams inside the sonar's specular limit. Both side sensors without
  * echo while the robot turns more than WF_LOST_TURN_DDEG, or for more than
- * WF_LOST_MAX_TICKS ticks -> WF_STEP_STOPPED (wall lost: safe stop).
+ * WF_LOST_MAX_TICKS ticks -> WF_STEP_STOPPED (wall lost: safe stop), or
+ * with lost_leave on toward the target (Step 4 after its turn).
  *
  * Step 4: leave when |azimuth - leave| <= leave_window or the azimuth crosses
  * the leave heading between two ticks (leave = target_az + 90 deg for the
@@ -236,6 +246,8 @@ typedef struct {
 #define WF_DEFAULT_FRONT_GUARD_MM 120u
 #define WF_DEFAULT_SCAN_DDEG 200u           /* +-20 deg */
 #define WF_DEFAULT_BLIND_ARC_MM 20u
+#define WF_DEFAULT_LOST_LEAVE 1u
+#define WF_DEFAULT_LOOP_LEAVE 1u
 
 /* The core's memory between ticks. Opaque in spirit: only wf_* touch it.
  * Fixed size (no padding, host and AVR), no pointers. The first block is
@@ -272,6 +284,7 @@ typedef struct {
   uint8_t flags2;            /* internal WF_G_* bits (wallfollow.c) */
   uint8_t hits;              /* HIT events so far */
   int16_t target_x_mm, target_y_mm; /* pose goals' target point (wf_init) */
+  int32_t loop_ddeg;         /* Step 3: net turn since it began (pose goals) */
 } wf_state_t;
 
 /* The paper's parameters (Table 1, section 5) and this project's defaults

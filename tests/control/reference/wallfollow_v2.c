@@ -306,6 +306,8 @@ void wf_params_default(wf_params_t *p) {
   p->turn_v2_mrad_s = 400;
   p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
   p->blind_arc_mm = WF_DEFAULT_BLIND_ARC_MM;
+  p->lost_leave = WF_DEFAULT_LOST_LEAVE;
+  p->loop_leave = WF_DEFAULT_LOOP_LEAVE;
 }
 
 /* ------------------------------------------------------------ checks */
@@ -549,6 +551,7 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
   s->side_min_mm = WF_NONE16;
   s->e_prev_mm = 0;
   s->lost_ticks = 0;
+  s->loop_ddeg = 0;
   s->flags = (uint8_t)(s->flags & ~(WF_F_E_PREV | WF_F_DRIVE));
   s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD));
 }
@@ -841,8 +844,22 @@ static void wf_step_align(wf_state_t *s, const wf_params_t *p, const wf_input_t 
 
 /* Step 3's end: the paper's leave heading (area goal) or the H-T line
  * (point goal). */
-static int wf_follow_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *in) {
-  if (WF_IS_POINT(p)) return wf_line_met(s, p);
+/* (later behaviour) once round the obstacle: leave with T square to the
+ * heading, away from the obstacle */
+static int wf_loop_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                        int16_t daz) {
+  int16_t dx, dy;
+  s->loop_ddeg += daz;
+  if (s->loop_ddeg < 3600 && s->loop_ddeg > -3600) return 0;
+  (void)wf_to_target(s, p, &dx, &dy);
+  return wf_heading_reached(s, p, in->azimuth_ddeg,
+                            wf_angle_add(wf_bearing(dx, dy),
+                                         p->wall_side == WF_SIDE_RIGHT ? 900 : -900));
+}
+
+static int wf_follow_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                          int16_t daz) {
+  if (WF_IS_POINT(p)) return wf_line_met(s, p) || (p->loop_leave && wf_loop_done(s, p, in, daz));
   return wf_heading_reached(s, p, in->azimuth_ddeg, s->leave_az_ddeg);
 }
 
@@ -879,7 +896,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
   int16_t lim = p->v2_limit_mrad_s;
   int32_t e, de, kp, kd, v2;
 
-  if (wf_follow_done(s, p, in)) {
+  if (wf_follow_done(s, p, in, daz)) {
     wf_enter(s, WF_STEP_LEAVE);
     out->events |= WF_EVENT_LEAVE;
     wf_stop_in_step(WF_STEP_LEAVE, out); /* "the robot stops and rotates" */
@@ -889,6 +906,13 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
     s->turned_ddeg = wf_add_turn(s->turned_ddeg, daz);
     if (s->lost_ticks < 0xFFFFu) ++s->lost_ticks;
     if (s->turned_ddeg > WF_LOST_TURN_DDEG || s->lost_ticks > WF_LOST_MAX_TICKS) {
+      if (p->lost_leave) { /* (later behaviour) on toward the target */
+        wf_enter(s, WF_STEP_LEAVE);
+        s->flags |= WF_F_DRIVE;
+        out->events |= WF_EVENT_LEAVE;
+        wf_stop_in_step(WF_STEP_LEAVE, out);
+        return;
+      }
       wf_enter(s, WF_STEP_STOPPED); /* the wall is lost: safe stop */
       wf_output_stop(out);
       return;
