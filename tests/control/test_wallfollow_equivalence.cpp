@@ -42,6 +42,7 @@ void paper_mode(wf_params_t& p) {
   p.front_guard_mm = 0;
   p.scan_ddeg = 0;
   p.blind_arc_mm = 0;
+  p.guard_turn_ddeg = 0;
   p.lost_leave = 0;
   p.loop_leave = 0;
   p.goal = WF_GOAL_AREA;

@@ -4,7 +4,10 @@
 // goal, gate, front guard, align fallback, blind turn, hit bound): every
 // output and every byte of the state must be bit-identical, for random and
 // edge inputs, params and states, and tick by tick in the closed-loop
-// scenarios of both goal modes with the project's defaults.
+// scenarios of both goal modes with the project's defaults. The reference's
+// sine and bearing are the current core's tables computed the plain way
+// (they replaced its polynomials; test_wallfollow_arith.cpp holds them to
+// the true functions).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -106,6 +109,7 @@ wf_params_t random_params(Rng& g) {
   p.turn_v2_mrad_s = static_cast<int16_t>(pick(g, 1, 10000));
   p.scan_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 900) : 0);
   p.blind_arc_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 1000) : 0);
+  p.guard_turn_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 1800) : 0);
   p.lost_leave = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
   p.loop_leave = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
   return p;
@@ -171,7 +175,8 @@ wf_state_t random_state(Rng& g, const wf_params_t& p) {
   s.hit_d2 = static_cast<uint32_t>(pick(g, 0, 2048LL * 1024 * 1024));
   s.flags2 = static_cast<uint8_t>(uni(g, 0, 7));
   s.hits = static_cast<uint8_t>(pick(g, 0, 255));
-  s.loop_ddeg = static_cast<int32_t>(uni(g, 0, 1) ? pick(g, -4000, 4000) : pick(g, -100000, 100000));
+  s.guard_left_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 65535) : 0);
+  s.loop_ddeg = static_cast<int16_t>(uni(g, 0, 1) ? pick(g, -4000, 4000) : pick(g, -32768, 32767));
   return s;
 }
 

@@ -124,6 +124,15 @@ typedef struct {
                                  heard something in that turn (the next face,
                                  met at a steep angle); 0..1000, 0 = off
                                  (paper: v2_limit / blind_v2) */
+  uint16_t guard_turn_ddeg;   /* Step 3: the front guard's turn on the spot
+                                 goes on until the heading has turned this
+                                 far since U1/U2 last heard something within
+                                 the guard (and at least WF_GUARD_HOLD_TICKS
+                                 ticks): a face ahead that U1/U2 lose past
+                                 their specular limit is then within U3/U4's
+                                 (the two beams leave the faces 35-55 deg
+                                 off the heading unheard); 0..1800, 0 = the
+                                 tick hold alone */
   uint8_t lost_leave;         /* Step 3 lost the wall (WF_LOST_*): nonzero =
                                  go on toward the target as after Step 4's
                                  turn (Eq. 6 starts over if the obstacle is
@@ -246,6 +255,7 @@ typedef struct {
 #define WF_DEFAULT_FRONT_GUARD_MM 120u
 #define WF_DEFAULT_SCAN_DDEG 200u           /* +-20 deg */
 #define WF_DEFAULT_BLIND_ARC_MM 20u
+#define WF_DEFAULT_GUARD_TURN_DDEG 450u     /* 45 deg */
 #define WF_DEFAULT_LOST_LEAVE 1u
 #define WF_DEFAULT_LOOP_LEAVE 1u
 
@@ -284,7 +294,10 @@ typedef struct {
   uint8_t flags2;            /* internal WF_G_* bits (wallfollow.c) */
   uint8_t hits;              /* HIT events so far */
   int16_t target_x_mm, target_y_mm; /* pose goals' target point (wf_init) */
-  int32_t loop_ddeg;         /* Step 3: net turn since it began (pose goals) */
+  uint16_t guard_left_ddeg;  /* Step 3: turn the front guard's hold still
+                                needs (guard_turn_ddeg) */
+  int16_t loop_ddeg;         /* Step 3: net turn so far, counted while
+                                within +-360 deg (pose goals' loop_leave) */
 } wf_state_t;
 
 /* The paper's parameters (Table 1, section 5) and this project's defaults
