@@ -487,6 +487,15 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "this far since U1/U2 last heard something within front_guard (and at least 8 "
         "ticks), so that a face ahead that U1/U2 lose past their specular limit comes "
         "within U3/U4's beam; 0: the 8-tick hold alone");
+  t.add("lost_leave", &C::lost_leave, CodecPtr<bool>(std::make_shared<Boolean>()),
+        "Step 3 lost the wall (both side sonars silent for a whole turn or 300 ticks): go on "
+        "toward the target as after Step 4's turn (Eq. 6 again if the obstacle is still in "
+        "the way, bounded by max_hits); false: safe stop (the paper's core)");
+  t.add("loop_leave", &C::loop_leave, CodecPtr<bool>(std::make_shared<Boolean>()),
+        "point and line goals: once Step 3 has turned a whole circle round the obstacle "
+        "without meeting the hit-target line closer to the target, leave where the target "
+        "lies square to the heading, away from the obstacle (the line misses it: it was hit "
+        "at its flank); false: follow on (Bug2)");
   t.add("side_guard", &C::side_guard, number("m", closed(0.0, 4.0)),
         "Steps 1 and 4's drive on: the wall-side front side sonar (U3; U4 with wall_side "
         "left) closer than this is a hit (a face converging on the body's side, unheard by "

@@ -84,6 +84,8 @@ void old_params_default(wf_params_t* p) {
   p->scan_ddeg = WF_DEFAULT_SCAN_DDEG;
   p->blind_arc_mm = WF_DEFAULT_BLIND_ARC_MM;
   p->guard_turn_ddeg = WF_DEFAULT_GUARD_TURN_DDEG;
+  p->lost_leave = WF_DEFAULT_LOST_LEAVE;
+  p->loop_leave = WF_DEFAULT_LOOP_LEAVE;
   p->side_guard_mm = WF_DEFAULT_SIDE_GUARD_MM;
 }
 

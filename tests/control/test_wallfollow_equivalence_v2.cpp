@@ -22,7 +22,7 @@
 
 namespace {
 
-static_assert(sizeof(wf_state_t) == 60, "wf_state_t has no padding to compare");
+static_assert(sizeof(wf_state_t) == 64, "wf_state_t has no padding to compare");
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");
 
 using Rng = std::mt19937_64;
@@ -110,6 +110,8 @@ wf_params_t random_params(Rng& g) {
   p.scan_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 900) : 0);
   p.blind_arc_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 1000) : 0);
   p.guard_turn_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 1800) : 0);
+  p.lost_leave = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
+  p.loop_leave = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
   p.side_guard_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   return p;
 }
@@ -175,6 +177,7 @@ wf_state_t random_state(Rng& g, const wf_params_t& p) {
   s.flags2 = static_cast<uint8_t>(uni(g, 0, 7));
   s.hits = static_cast<uint8_t>(pick(g, 0, 255));
   s.guard_left_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 65535) : 0);
+  s.loop_ddeg = static_cast<int16_t>(uni(g, 0, 1) ? pick(g, -4000, 4000) : pick(g, -32768, 32767));
   return s;
 }
 
