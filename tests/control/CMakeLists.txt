@@ -83,7 +83,7 @@ if(TARGET echorig_core AND TARGET echorig::avr AND TARGET echorig::hil_protocol
   add_custom_command(
     OUTPUT ${_wfc_elf}
     COMMAND ${ECHORIG_AVR_GCC} -mmcu=atmega162 -DF_CPU=${_wfc_fcpu}UL -std=c99 -Os -g -flto
-            -mcall-prologues -mrelax -fno-tree-scev-cprop -fno-split-wide-types
+            -mcall-prologues -mrelax -mstrict-X -fno-tree-scev-cprop -fno-split-wide-types
             -ffunction-sections -fdata-sections
             -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
             -I${ECHORIG_SOURCE_DIR}/include -I${ECHORIG_SOURCE_DIR}/hil/protocol/include

@@ -29,7 +29,7 @@ set(_wf_elf ${CMAKE_CURRENT_BINARY_DIR}/wfstep.elf)
 add_custom_command(
   OUTPUT ${_wf_elf}
   COMMAND ${ECHORIG_AVR_GCC} -mmcu=atmega162 -DF_CPU=${_fcpu}UL -std=c99 -Os -flto
-          -mcall-prologues -mrelax -fno-tree-scev-cprop -fno-split-wide-types
+          -mcall-prologues -mrelax -mstrict-X -fno-tree-scev-cprop -fno-split-wide-types
           -ffunction-sections -fdata-sections
           -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
           -I${ECHORIG_SOURCE_DIR}/include -I${ECHORIG_SOURCE_DIR}/hil/protocol/include

@@ -50,7 +50,9 @@ function(fw_variant name)
     target_link_options(${name} PRIVATE
       -Wl,--undefined=_mmcu,--section-start=.mmcu=0x910000)
   endif()
-  set(_opt -Os -flto -mcall-prologues -mrelax -fno-tree-scev-cprop
+  # -mstrict-X: X only as the hardware addresses with it (no emulated
+  # X+offset access): smaller code, and no slower
+  set(_opt -Os -flto -mcall-prologues -mrelax -mstrict-X -fno-tree-scev-cprop
       -fno-split-wide-types)
   target_compile_options(${name} PRIVATE -mmcu=atmega162 ${_opt}
     -ffunction-sections -fdata-sections
