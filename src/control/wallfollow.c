@@ -1155,12 +1155,19 @@ static int32_t wf_pd_case(const wf_params_t *p, int16_t f, int16_t r, uint8_t *p
  * (about the vertex, so the body rounds it at the distance it followed).
  * A tighter turn about a centre nearer than the vertex brings the body back
  * onto it, or onto the next face, within half a turn. The centre's speed is
- * r v1 - b v2, so v2 = v1 r / (R + b); num and den in 16 um units. */
+ * r v1 - b v2, so v2 = v1 r / (R + b); num and den in 16 um units.
+ * The quotient matters only below lim: num >= lim den <=> quotient >= lim
+ * needs one product, and a quotient below lim fits 16 bits (wf_udiv's
+ * short path). */
 static int16_t wf_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t lim) {
-  uint32_t den = (((uint32_t)s->prev_side_mm + p->blind_arc_mm) * 1000u + p->half_track_um) >> 4;
-  uint32_t arc = wf_udiv(((uint32_t)(uint16_t)p->step3_v1_mrad_s * p->wheel_radius_um) >> 4,
-                         (uint16_t)(den > 0xFFFFu ? 0xFFFFu : den));
-  return lim > 0 && (uint32_t)lim > arc ? (int16_t)arc : lim;
+  uint16_t ra = (uint16_t)(s->prev_side_mm + p->blind_arc_mm), den = 0xFFFFu;
+  uint32_t num = wf_mul16((uint16_t)p->step3_v1_mrad_s, p->wheel_radius_um) >> 4, x;
+  if (ra >= s->prev_side_mm) { /* else R + blind_arc >= 2^16 mm: den saturates */
+    x = wf_mul16(ra, 1000u) + p->half_track_um;
+    if (x < 0x100000UL) den = (uint16_t)(x >> 4);
+  }
+  if (lim <= 0 || num >= wf_mul16((uint16_t)lim, den)) return lim;
+  return (int16_t)wf_udiv(num, den); /* < lim: 16 bits */
 }
 
 /* Step 3: the front guard heard something. front_and_rear == WF_NONE16:

@@ -4,7 +4,8 @@
 // wf_udiv's short path against the plain divisions, Eq. 8's term with its
 // 16-bit path against the two partial products, the dead reckoning's
 // position and travel against their plain forms, the sine and arctangent
-// tables against their knots and the true functions, over the whole valid
+// tables against their knots and the true functions, Step 3's blind arc
+// against its plain quotient, over the whole valid
 // domain or random and edge values.
 #include <gtest/gtest.h>
 
@@ -324,6 +325,40 @@ TEST(WallfollowArith, PoseAddEqualsTheRoundedProduct) {
     const auto ds = static_cast<int16_t>(neg ? -ads : ads);
     ASSERT_EQ(old_pose_add(acc, ds, h, c), wf_arith_pose_add(acc, ads, neg, h, c))
         << acc << " " << ds << " " << h << " " << c;
+  }
+}
+
+// Step 3's blind arc against the plain quotient it replaced: v2 = min(lim,
+// floor(((v1 r) >> 4) / den)) for lim > 0, else lim, over the last rear
+// range, blind_arc, the wheel geometry, step3_v1 and the limit.
+TEST(WallfollowArith, BlindArcEqualsThePlainQuotient) {
+  Rng g(23);
+  wf_params_t p;
+  wf_arith_params_default(&p);
+  wf_state_t s;
+  wf_arith_init(&s, &p);
+  for (int i = 0; i < 3000000; ++i) {
+    s.prev_side_mm = static_cast<uint16_t>(uni(g, 0, 7) == 0 ? uni(g, 0, 65534) : uni(g, 0, 5000));
+    p.blind_arc_mm = static_cast<uint16_t>(uni(g, 0, 1000));
+    p.half_track_um = static_cast<uint16_t>(uni(g, 0, 1) ? 52850 : uni(g, 1000, 65535));
+    p.wheel_radius_um = static_cast<uint16_t>(uni(g, 0, 1) ? 33000 : uni(g, 1000, 65535));
+    p.step3_v1_mrad_s = static_cast<int16_t>(uni(g, 0, 1) ? 1500 : uni(g, 1, 10000));
+    const auto lim = static_cast<int16_t>(uni(g, 0, 3) == 0 ? uni(g, 0, 65535) : uni(g, 1, 600));
+    const uint32_t den = ((static_cast<uint32_t>(s.prev_side_mm) + p.blind_arc_mm) * 1000u +
+                          p.half_track_um) >> 4;
+    if (i % 4 == 0 && lim > 0 && lim * den <= 65535u) {
+      // the quotient at lim exactly, or one below or above it: r = 16 makes
+      // num = step3_v1 (the arithmetic takes any r)
+      p.wheel_radius_um = 16;
+      p.step3_v1_mrad_s = static_cast<int16_t>(static_cast<uint16_t>(
+          lim * den + uni(g, 0, 2) * den - den + uni(g, 0, 1) * uni(g, 0, den - 1u)));
+    }
+    const uint32_t arc = ((static_cast<uint32_t>(static_cast<uint16_t>(p.step3_v1_mrad_s)) *
+                           p.wheel_radius_um) >> 4) / (den > 0xFFFFu ? 0xFFFFu : den);
+    const int16_t want = lim > 0 && static_cast<uint32_t>(lim) > arc ? static_cast<int16_t>(arc) : lim;
+    ASSERT_EQ(want, wf_arith_blind_arc(&s, &p, lim))
+        << s.prev_side_mm << " " << p.blind_arc_mm << " " << p.half_track_um << " "
+        << p.wheel_radius_um << " " << p.step3_v1_mrad_s << " " << lim;
   }
 }
 
