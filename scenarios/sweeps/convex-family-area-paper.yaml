@@ -1,7 +1,8 @@
 # The cases of convex-family-area.yaml (the same layouts and seeds) with the
 # paper's own rule: every controller parameter beyond the paper at the value
 # that gives the paper's behaviour back (docs/paper-reproduction.md, "Beyond
-# the paper"): no range gate, no Step 2 fallback, no front guard, no scan, no bound
+# the paper"): no range gate, no Step 2 fallback, no front guard, no scan, no blind
+# arc, the safe stop when Step 3 loses the wall, no bound
 # on the hits. What those parameters buy on the family.
 #   echorig sweep scenarios/sweeps/convex-family-area-paper.yaml --jobs 2
 name: convex-family-area-paper
@@ -18,6 +19,8 @@ set:
   controller.max_hits: 0
   controller.scan_deg: 0
   controller.blind_arc: 0
+  controller.lost_leave: false
+  controller.loop_leave: false
 families:
   - name: open
     generate:
