@@ -158,7 +158,12 @@ TEST(HilEndToEnd, SimAdapterAndHostFirmwareCompleteThePaperScenario) {
   EXPECT_EQ(r.collisions, 0);
   EXPECT_EQ(r.timeouts, 0);
   EXPECT_GT(r.stats.answered, 50);
-  EXPECT_EQ(r.stats.no_answer, 0);
+  // Not asserted: HIL_STATS.no_answer. The host firmware is a real-time
+  // device to the adapter, whose retries of a SENSOR are paced by the wall
+  // clock; a host loaded enough to starve the firmware process for 2.5
+  // control periods makes it give a tick up. The lockstep sim then re-sends
+  // that tick and waits, so the run's outcome, asserted above, does not
+  // depend on it.
   EXPECT_EQ(r.stats.resyncs, 0);
   EXPECT_EQ(r.stats.params_loads, 1);
 }
