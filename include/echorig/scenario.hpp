@@ -206,6 +206,8 @@ struct ControllerConfig {
   bool loop_leave = true;           // point/line goals: once round the obstacle,
                                     // the hit-target line met again is a leave
                                     // even if not closer; false: off (Bug2)
+  double side_guard = 0.07;         // m: Steps 1/4's drive on: U3 (wall side) closer is a
+                                    // hit, U4 closer swings the scan away; 0: off (paper)
 };
 
 // ---------------------------------------------------------------- sim

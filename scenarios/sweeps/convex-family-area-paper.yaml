@@ -21,6 +21,8 @@ set:
   controller.blind_arc: 0
   controller.lost_leave: false
   controller.loop_leave: false
+  controller.guard_turn_deg: 0
+  controller.side_guard: 0
 families:
   - name: open
     generate:

@@ -142,6 +142,13 @@ typedef struct {
                                  to T, leave where T lies square to the
                                  heading away from the obstacle; 0 = off
                                  (Bug2: follow on) */
+  uint16_t side_guard_mm;     /* Steps 1 and 4's drive on: the wall-side
+                                 front side sonar (U3; U4 with the obstacle
+                                 on the left) closer than this is a hit (a
+                                 face converging on the body's side, which
+                                 U1/U2 cannot hear), and the other side's
+                                 closer than this swings the scan away from
+                                 it; 0..4000, 0 = off (paper) */
 } wf_params_t;
 
 /* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
@@ -258,6 +265,7 @@ typedef struct {
 #define WF_DEFAULT_GUARD_TURN_DDEG 450u     /* 45 deg */
 #define WF_DEFAULT_LOST_LEAVE 1u
 #define WF_DEFAULT_LOOP_LEAVE 1u
+#define WF_DEFAULT_SIDE_GUARD_MM 70u
 
 /* The core's memory between ticks. Opaque in spirit: only wf_* touch it.
  * Fixed size (no padding, host and AVR), no pointers. The first block is
@@ -298,6 +306,9 @@ typedef struct {
                                 needs (guard_turn_ddeg) */
   int16_t loop_ddeg;         /* Step 3: net turn so far, counted while
                                 within +-360 deg (pose goals' loop_leave) */
+  uint16_t echo_side_us;     /* echo < this <=> range < side_guard_mm (0 off) */
+  uint8_t spare[2];          /* keeps the struct free of padding (the
+                                equivalence tests compare every byte) */
 } wf_state_t;
 
 /* The paper's parameters (Table 1, section 5) and this project's defaults
