@@ -208,6 +208,8 @@ struct ControllerConfig {
                                     // even if not closer; false: off (Bug2)
   double side_guard = 0.07;         // m: Steps 1/4's drive on: U3 (wall side) closer is a
                                     // hit, U4 closer swings the scan away; 0: off (paper)
+  bool leave_spin = false;          // Step 4's turn on the spot at turn_v2; false: Step 2's
+                                    // forward arc
 };
 
 // ---------------------------------------------------------------- sim

@@ -23,6 +23,7 @@ set:
   controller.loop_leave: false
   controller.guard_turn_deg: 0
   controller.side_guard: 0
+  controller.leave_spin: false
 families:
   - name: open
     generate:

@@ -419,7 +419,8 @@ static const wf_params_t wf_defaults WF_FLASH = {
     WF_DEFAULT_GUARD_TURN_DDEG, /* guard_turn_ddeg */
     WF_DEFAULT_LOST_LEAVE, /* lost_leave */
     WF_DEFAULT_LOOP_LEAVE, /* loop_leave */
-    WF_DEFAULT_SIDE_GUARD_MM /* side_guard_mm */
+    WF_DEFAULT_SIDE_GUARD_MM, /* side_guard_mm */
+    WF_DEFAULT_LEAVE_SPIN /* leave_spin */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -1321,6 +1322,10 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
       return;
     } else if (p->front_guard_mm && p->goal == WF_GOAL_AREA && wf_obstacle_ahead(s, in)) {
       wf_hit(s, p, g, out);
+      return;
+    } else if (p->leave_spin) {
+      wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
+               (uint8_t)(WF_STEP_LEAVE | WF_CENTRE), out);
       return;
     } else {
       wf_turn_away(s, p, in, p->step2_v1_mrad_s, WF_STEP_LEAVE, out);

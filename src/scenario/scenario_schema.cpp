@@ -501,6 +501,11 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "left) closer than this is a hit (a face converging on the body's side, unheard by "
         "U1/U2), and the other side's closer than this swings the scan away from it; 0: off "
         "(the paper)");
+  t.add("leave_spin", &C::leave_spin, CodecPtr<bool>(std::make_shared<Boolean>()),
+        "Step 4's turn toward the target on the spot at turn_v2 (the paper: the robot stops "
+        "and rotates 90 degrees), so that its radius does not carry the robot past a target "
+        "area just beside the leave point; false: Step 2's forward arc at step2_v1 / "
+        "step2_v2");
   t.rule("gate_margin < 0 or safe_D + gate_margin <= 4 m (the core's gate in uint16 mm)",
          [](const Checker& c, const std::string& k, const ControllerConfig& cc) {
            if (cc.gate_margin >= 0.0 && !(cc.safe_D + cc.gate_margin <= 4.0))

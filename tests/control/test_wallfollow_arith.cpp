@@ -88,6 +88,7 @@ void old_params_default(wf_params_t* p) {
   p->lost_leave = WF_DEFAULT_LOST_LEAVE;
   p->loop_leave = WF_DEFAULT_LOOP_LEAVE;
   p->side_guard_mm = WF_DEFAULT_SIDE_GUARD_MM;
+  p->leave_spin = WF_DEFAULT_LEAVE_SPIN;
 }
 
 // wf_echo_for as it divided before (oracle).

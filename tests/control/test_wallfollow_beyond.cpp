@@ -330,6 +330,26 @@ TEST_F(Beyond, AreaStep4TurnHearsEq6) {
   }
 }
 
+// Step 4's turn toward the target with nothing ahead: with leave_spin on
+// the spot at turn_v2 (v1 0), else Step 2's forward arc (Table 1's step2
+// speeds); the same turn direction either way.
+TEST_F(Beyond, Step4TurnsOnTheSpotWithLeaveSpin) {
+  for (uint8_t spin : {uint8_t{1}, uint8_t{0}}) {
+    p.leave_spin = spin;
+    init();
+    s.step = WF_STEP_LEAVE;
+    const wf_output_t o = step(input(900));
+    EXPECT_EQ(o.step, WF_STEP_LEAVE) << int{spin};
+    EXPECT_EQ(o.v1_mrad_s, spin ? 0 : p.step2_v1_mrad_s) << int{spin};
+    EXPECT_EQ(o.v2_mrad_s, spin ? p.turn_v2_mrad_s : p.step2_v2_mrad_s) << int{spin};
+    if (spin) {  // the default curves are mirror images: one pulse turns the
+                 // wheels opposite ways, about the axle centre
+      EXPECT_EQ(o.left_pulse_us, o.right_pulse_us);
+      EXPECT_NE(o.left_pulse_us, WF_STOP_PULSE_US);
+    }
+  }
+}
+
 // The line goal: the area goal's target heading (north), the pose from the
 // encoders; Step 3 ends where the line from H north is crossed again
 // farther on, not at the paper's leave heading.

@@ -149,6 +149,13 @@ typedef struct {
                                  U1/U2 cannot hear), and the other side's
                                  closer than this swings the scan away from
                                  it; 0..4000, 0 = off (paper) */
+  uint8_t leave_spin;         /* Step 4's turn toward the target: nonzero =
+                                 on the spot at turn_v2 (the paper's "the
+                                 robot stops and rotates 90 degrees"),
+                                 which keeps the robot from being carried
+                                 past a target area beside the leave point;
+                                 0 = Step 2's forward arc (step2_v1,
+                                 step2_v2) */
 } wf_params_t;
 
 /* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
@@ -266,6 +273,7 @@ typedef struct {
 #define WF_DEFAULT_LOST_LEAVE 1u
 #define WF_DEFAULT_LOOP_LEAVE 1u
 #define WF_DEFAULT_SIDE_GUARD_MM 70u
+#define WF_DEFAULT_LEAVE_SPIN 0u
 
 /* The core's memory between ticks. Opaque in spirit: only wf_* touch it.
  * Fixed size (no padding, host and AVR), no pointers. The first block is

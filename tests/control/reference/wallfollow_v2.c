@@ -332,6 +332,7 @@ void wf_params_default(wf_params_t *p) {
   p->lost_leave = WF_DEFAULT_LOST_LEAVE;
   p->loop_leave = WF_DEFAULT_LOOP_LEAVE;
   p->side_guard_mm = WF_DEFAULT_SIDE_GUARD_MM;
+  p->leave_spin = WF_DEFAULT_LEAVE_SPIN;
 }
 
 /* ------------------------------------------------------------ checks */
@@ -1042,6 +1043,10 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
       return;
     } else if (p->front_guard_mm && !WF_IS_POINT(p) && wf_obstacle_ahead(s, in)) {
       wf_hit(s, p, out); /* (later behaviour, as in the core) */
+      return;
+    } else if (p->leave_spin) { /* (later behaviour, as in the core) */
+      wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
+               (uint8_t)(WF_STEP_LEAVE | WF_CENTRE), out);
       return;
     } else {
       wf_turn_away(s, p, in, p->step2_v1_mrad_s, WF_STEP_LEAVE, out);
