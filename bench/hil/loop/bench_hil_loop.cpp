@@ -288,6 +288,37 @@ std::string last_line_with(const std::string& text, const std::string& needle) {
   return best;
 }
 
+/// What a lockstep run publishes: when each tick's SONAR and WHEEL_CMD
+/// arrived, the adapter's link state and the run's end.
+struct LoopSink {
+  std::map<int64_t, Clock::time_point> sonar, cmd;
+  bool running = false, finished = false;
+  int64_t fin_utime = 0, fin_tick = 0;
+  std::string detail;
+  void on(const lcm::ReceiveBuffer* rb, const std::string& ch) {
+    const auto now = Clock::now();
+    const int sz = static_cast<int>(rb->data_size);
+    if (ch == "SONAR") {
+      echorig::sonar_t m;
+      if (m.decode(rb->data, 0, sz) >= 0) sonar.emplace(m.tick, now);
+    } else if (ch == "WHEEL_CMD") {
+      echorig::wheel_cmd_t m;
+      if (m.decode(rb->data, 0, sz) >= 0) cmd.emplace(m.tick, now);
+    } else if (ch == "HIL_STATS") {
+      echorig::hil_stats_t m;
+      if (m.decode(rb->data, 0, sz) >= 0 && m.state == "running") running = true;
+    } else if (ch == "SIM_EVENT") {
+      echorig::sim_event_t m;
+      if (m.decode(rb->data, 0, sz) >= 0 && m.type == echorig::sim_event_t::RUN_FINISHED) {
+        finished = true;
+        fin_utime = m.utime;
+        fin_tick = m.tick;
+        detail = m.detail;
+      }
+    }
+  }
+};
+
 /// sim (lockstep) + echorig-hil + echorig-avr --speed lockstep on `url`.
 LockstepRun run_lockstep(const std::string& url, const std::string& dir) {
   LockstepRun r;
@@ -296,36 +327,9 @@ LockstepRun run_lockstep(const std::string& url, const std::string& dir) {
     r.error = "LCM " + url;
     return r;
   }
-  struct Sink {
-    std::map<int64_t, Clock::time_point> sonar, cmd;
-    bool running = false, finished = false;
-    int64_t fin_utime = 0, fin_tick = 0;
-    std::string detail;
-    void on(const lcm::ReceiveBuffer* rb, const std::string& ch) {
-      const auto now = Clock::now();
-      const int sz = static_cast<int>(rb->data_size);
-      if (ch == "SONAR") {
-        echorig::sonar_t m;
-        if (m.decode(rb->data, 0, sz) >= 0) sonar.emplace(m.tick, now);
-      } else if (ch == "WHEEL_CMD") {
-        echorig::wheel_cmd_t m;
-        if (m.decode(rb->data, 0, sz) >= 0) cmd.emplace(m.tick, now);
-      } else if (ch == "HIL_STATS") {
-        echorig::hil_stats_t m;
-        if (m.decode(rb->data, 0, sz) >= 0 && m.state == "running") running = true;
-      } else if (ch == "SIM_EVENT") {
-        echorig::sim_event_t m;
-        if (m.decode(rb->data, 0, sz) >= 0 && m.type == echorig::sim_event_t::RUN_FINISHED) {
-          finished = true;
-          fin_utime = m.utime;
-          fin_tick = m.tick;
-          detail = m.detail;
-        }
-      }
-    }
-  } sink;
+  LoopSink sink;
   for (const char* ch : {"SONAR", "WHEEL_CMD", "HIL_STATS", "SIM_EVENT"})
-    lcm.subscribe(ch, &Sink::on, &sink)->setQueueCapacity(0);
+    lcm.subscribe(ch, &LoopSink::on, &sink)->setQueueCapacity(0);
   const std::string link = dir + "/avr.pty";
   Proc avr("echorig-avr",
            {kAvr, kElf, "--speed", "lockstep", "--pty-link", link, "--lcm-url", url, "--report",
@@ -473,49 +477,352 @@ std::string med_max(const echorig::testing::AvrLoopResult& r, int step) {
   return fmt("%.0f / %.0f", s.median, s.max);
 }
 
-int main(int argc, char** argv) {
+namespace {
+
+struct Options {
   std::string out_path;
   int port = 17960;
   size_t rtt_ticks = 300;
   bool keep = false;
+};
+
+/// The flags into `o`. Returns -1 to go on, else the exit code (0 after --help).
+int parse_args(int argc, char** argv, Options* o) {
   for (int i = 1; i < argc; i++) {
     const std::string a = argv[i];
-    auto val = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "bench_hil_loop: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    if (a == "--keep") {
+      o->keep = true;
+      continue;
+    }
+    if (a == "--help" || a == "-h") {
+      std::printf(
+          "usage: bench_hil_loop [--out FILE] [--port-base P] [--rtt-ticks N] [--keep]\n"
+          "Firmware-in-the-loop figures: cycles per control tick, wf_step alone on the\n"
+          "ATmega162 per goal mode and step, flash/RAM, round trip vs wire time, emulated\n"
+          "MHz per host core and real-time factor. Uses LCM ports P..P+3 (default 17960).\n");
+      return 0;
+    }
+    if (a != "--out" && a != "--port-base" && a != "--rtt-ticks") {
+      std::fprintf(stderr, "bench_hil_loop: unknown argument '%s' (see --help)\n", a.c_str());
+      return 2;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "bench_hil_loop: %s needs a value\n", a.c_str());
+      return 2;
+    }
+    const std::string v = argv[++i];
     if (a == "--out") {
-      out_path = val();
+      o->out_path = v;
     } else if (a == "--port-base") {
-      port = std::atoi(val().c_str());
-      if (port < 1024 || port > 65530) {
+      o->port = std::atoi(v.c_str());
+      if (o->port < 1024 || o->port > 65530) {
         std::fprintf(stderr, "bench_hil_loop: --port-base: 1024..65530\n");
         return 2;
       }
-    } else if (a == "--rtt-ticks") {
-      const long n = std::atol(val().c_str());
+    } else {
+      const long n = std::atol(v.c_str());
       if (n < 10 || n > 100000) {
         std::fprintf(stderr, "bench_hil_loop: --rtt-ticks: 10..100000\n");
         return 2;
       }
-      rtt_ticks = static_cast<size_t>(n);
-    } else if (a == "--keep") {
-      keep = true;
-    } else if (a == "--help" || a == "-h") {
-      std::printf(
-          "usage: bench_hil_loop [--out FILE] [--port-base P] [--rtt-ticks N] [--keep]\n"
-          "Firmware-in-the-loop figures (issue 5): cycles per control tick, wf_step\n"
-          "alone on the ATmega162, flash/RAM, round trip vs wire time, emulated MHz\n"
-          "per host core and real-time factor. Uses LCM ports P..P+2 (default 17960).\n");
-      return 0;
-    } else {
-      std::fprintf(stderr, "bench_hil_loop: unknown argument '%s' (see --help)\n", a.c_str());
-      return 2;
+      o->rtt_ticks = static_cast<size_t>(n);
     }
   }
+  return -1;
+}
+
+/// One MCU answering the lockstep run's SENSOR frames in-process: the
+/// cycles it took per tick and how many of its COMMANDs equal the run's.
+struct Replay {
+  std::vector<double> cycles;
+  size_t same = 0, compared = 0;
+  double cpu_s = 0, mcu_cycles = 0;
+  double pulse_overhead = 0;  // wfstep.elf: the PA0 pulse's own cycles
+};
+
+void compare_command(const std::vector<uint8_t>& body,
+                     const std::map<uint32_t, hil_command_t>& logged, Replay* r) {
+  hil_frame_t hf{HIL_PROTOCOL_VERSION, HIL_T_COMMAND, static_cast<uint8_t>(body.size()),
+                 body.data()};
+  hil_command_t c;
+  if (hil_unpack_command(&hf, &c) != HIL_OK) return;
+  auto it = logged.find(c.tick);
+  if (it == logged.end()) return;
+  r->compared++;
+  if (same_out(it->second.out, c.out)) r->same++;
+}
+
+/// The real firmware: cycles from frame end to the first COMMAND byte.
+bool replay_firmware(const UartLog& ulog, Replay* r, std::string* err) {
+  const auto sensors = sensors_of(ulog);
+  const auto logged = commands_of(ulog.from_mcu);
+  auto mcu = load_mcu(kElf, "", err);
+  if (!mcu || !load_params(*mcu, ulog, err)) return false;
+  const double c0 = thread_cpu_s();
+  const uint64_t cyc0 = mcu->board->cycle();
+  for (const auto& s : sensors) {
+    const size_t before = mcu->board->tick_cycles().size();
+    auto body = mcu->exchange(wire_of(s), HIL_T_COMMAND);
+    if (!body) {
+      *err = "no COMMAND";
+      return false;
+    }
+    const auto& tc = mcu->board->tick_cycles();
+    if (tc.size() == before + 1) r->cycles.push_back(tc.back());
+    compare_command(*body, logged, r);
+  }
+  r->cpu_s = thread_cpu_s() - c0;
+  r->mcu_cycles = static_cast<double>(mcu->board->cycle() - cyc0);
+  return true;
+}
+
+/// The bench firmware: wf_step alone, timed by its PA0 pulse.
+bool replay_wfstep(const UartLog& ulog, Replay* r, std::string* err) {
+  const auto logged = commands_of(ulog.from_mcu);
+  auto mcu = load_mcu(kWfElf, "PA0", err);
+  if (!mcu) return false;
+  const auto& pin = mcu->board->pins()[0];
+  if (pin.edges < 2) {
+    *err = "no calibration pulse on PA0";
+    return false;
+  }
+  r->pulse_overhead = static_cast<double>(pin.high_cycles);
+  if (!load_params(*mcu, ulog, err)) return false;
+  for (const auto& s : sensors_of(ulog)) {
+    const uint64_t edges = pin.edges;
+    auto body = mcu->exchange(wire_of(s), HIL_T_COMMAND);
+    if (!body || pin.edges != edges + 2) {
+      *err = "no answer / pulse";
+      return false;
+    }
+    r->cycles.push_back(static_cast<double>(pin.high_cycles) - r->pulse_overhead);
+    compare_command(*body, logged, r);
+  }
+  return true;
+}
+
+/// wf_step alone in every goal mode, on the paper run and on one with two
+/// obstacles (Steps 1-4 twice, the point approach after each).
+bool measure_modes(std::vector<ModeRun>* modes, std::string* err) {
+  for (const char* file : {"paper-hexagon.yaml", "two-obstacles.yaml"}) {
+    for (const char* goal : {"area", "point", "line"}) {
+      std::string mode_err;
+      modes->push_back(mode_cycles(file, goal, &mode_err));
+      if (!mode_err.empty()) {
+        *err = fmt("%s, %s goal: %s", file, goal, mode_err.c_str());
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+/// Everything measured, for the report.
+struct Figures {
+  size_t recorded_ticks = 0;
+  LockstepRun ls;
+  Replay fw, wf;
+  std::vector<ModeRun> modes;  // paper area, point, line; two obstacles the same
+  SpeedRun rt1, rtl;
+  std::string size_line;
+};
+
+/// Collects the report's markdown and echoes it to stdout.
+struct Report {
+  std::string md;
+  void say(const std::string& s) {
+    md += s + "\n";
+    std::printf("%s\n", s.c_str());
+    std::fflush(stdout);
+  }
+};
+
+const char* verdict(double max) { return max <= 2000 ? "MET" : "NOT MET"; }
+
+Stats mode_stats(const ModeRun& m) {
+  return stats(std::vector<double>(m.r.cycles.begin(), m.r.cycles.end()));
+}
+
+void report_cost_table(const Figures& f, double us_per_cycle, Report& rep) {
+  const std::string& rj = f.ls.report;
+  const size_t tk = rj.find("\"ticks\"");
+  const double rep_n = json_num(rj, "count", tk), rep_min = json_num(rj, "min", tk),
+               rep_med = json_num(rj, "median", tk), rep_max = json_num(rj, "max", tk);
+  const Stats fw = stats(f.fw.cycles), wf = stats(f.wf.cycles), wfp = mode_stats(f.modes[1]),
+              wfl = mode_stats(f.modes[2]);
+  rep.say("| measurement | ticks | min | median | max | median at F_CPU |");
+  rep.say("|---|---|---|---|---|---|");
+  rep.say(fmt("| echorig-avr `--report`, full lockstep run (all answered frames incl. PARAMS/ACK) "
+              "| %.0f | %.0f | %.0f | %.0f | %.1f us |",
+              rep_n, rep_min, rep_med, rep_max, rep_med * us_per_cycle));
+  rep.say(fmt("| firmware, per SENSOR tick (frame end read -> first COMMAND byte: decode + "
+              "wf_step + PWM update + encode) | %zu | %.0f | %.0f | %.0f | %.1f us |",
+              fw.n, fw.min, fw.median, fw.max, fw.median * us_per_cycle));
+  rep.say(fmt("| wf_step alone (wfstep.elf, PA0 pulse, minus %.0f cycles pulse overhead) | %zu "
+              "| %.0f | %.0f | %.0f | %.1f us |",
+              f.wf.pulse_overhead, wf.n, wf.min, wf.median, wf.max, wf.median * us_per_cycle));
+  rep.say(fmt("| wf_step alone, point goal (same scenario, goal = point, in-process closed "
+              "loop) | %zu | %.0f | %.0f | %.0f | %.1f us |",
+              wfp.n, wfp.min, wfp.median, wfp.max, wfp.median * us_per_cycle));
+  rep.say(fmt("| wf_step alone, line goal (same scenario, goal = line, in-process closed loop) "
+              "| %zu | %.0f | %.0f | %.0f | %.1f us |",
+              wfl.n, wfl.min, wfl.median, wfl.max, wfl.median * us_per_cycle));
+}
+
+void report_mode_table(const Figures& f, Report& rep) {
+  rep.say("wf_step alone per goal mode and step (wfstep.elf, in-process closed loop; median / "
+          "max cycles of the ticks that began in that step):");
+  rep.say("");
+  rep.say("| scenario | goal | ticks | all | Step 1 | Step 2 | Step 3 | Step 4 |");
+  rep.say("|---|---|---|---|---|---|---|---|");
+  for (const auto& m : f.modes)
+    rep.say(fmt("| %s | %s | %lld | %s | %s | %s | %s | %s |", m.scenario.c_str(),
+                m.goal.c_str(), static_cast<long long>(m.r.ticks), med_max(m.r, -1).c_str(),
+                med_max(m.r, 1).c_str(), med_max(m.r, 2).c_str(), med_max(m.r, 3).c_str(),
+                med_max(m.r, 4).c_str()));
+  rep.say("");
+}
+
+void report_targets(const Figures& f, Report& rep) {
+  const Stats fw = stats(f.fw.cycles), wf = stats(f.wf.cycles), wfp = mode_stats(f.modes[1]),
+              wfl = mode_stats(f.modes[2]);
+  double modes_max = 0;
+  int64_t ticks = 0, mismatches = 0;
+  for (const auto& m : f.modes) {
+    for (uint32_t c : m.r.cycles) modes_max = std::max(modes_max, static_cast<double>(c));
+    ticks += m.r.ticks;
+    mismatches += m.r.mismatches;
+  }
+  rep.say(fmt("Target <= 2000 cycles per step (125 us at 16 MHz; 135.6 us at 14.7456 MHz): "
+              "wf_step alone max %.0f cycles -> %s, point goal max %.0f -> %s, line goal max "
+              "%.0f -> %s, every mode and scenario above max %.0f -> %s; whole firmware tick "
+              "max %.0f cycles -> %s.",
+              wf.max, verdict(wf.max), wfp.max, verdict(wfp.max), wfl.max, verdict(wfl.max),
+              modes_max, verdict(modes_max), fw.max, verdict(fw.max)));
+  rep.say(fmt("Check: in-process firmware COMMANDs equal to the lockstep run's %zu/%zu; wf_step "
+              "on the AVR (wfstep.elf) equal to the firmware's COMMANDs %zu/%zu; goal-mode "
+              "runs: host core == AVR in %lld/%lld ticks.",
+              f.fw.same, f.fw.compared, f.wf.same, f.wf.compared,
+              static_cast<long long>(ticks - mismatches), static_cast<long long>(ticks)));
+  rep.say(fmt("Size: %s", f.size_line.empty() ? "(size report not found)" : f.size_line.c_str()));
+  rep.say("");
+}
+
+void report_round_trips(const Figures& f, double compute_us, Report& rep) {
+  const double wire_sensor_us = HIL_WIRE_LEN(26) * kBitsPerByte / kBaud * 1e6;
+  const double wire_cmd_us = HIL_WIRE_LEN(17) * kBitsPerByte / kBaud * 1e6;
+  const double wire_us = wire_sensor_us + wire_cmd_us;
+  const double target_us = 1.5 * wire_us + compute_us;
+  rep.say("### (b) round trip SONAR published -> WHEEL_CMD received (LCM side)");
+  rep.say("");
+  rep.say(fmt("Wire time at 115200 8N1: SENSOR %d B = %.0f us, COMMAND %d B = %.0f us, both "
+              "%.0f us; MCU compute (median firmware tick) %.0f us; target <= 1.5 x wire + "
+              "compute = %.0f us.",
+              static_cast<int>(HIL_WIRE_LEN(26)), wire_sensor_us,
+              static_cast<int>(HIL_WIRE_LEN(17)), wire_cmd_us, wire_us, compute_us, target_us));
+  rep.say("");
+  rep.say("| pacing | ticks | min | median | p99 | max | median / (wire + compute) | target |");
+  rep.say("|---|---|---|---|---|---|---|---|");
+  auto row = [&](const char* name, const Stats& s, bool judge) {
+    rep.say(fmt("| %s | %zu | %.0f us | %.0f us | %.0f us | %.0f us | %.2f | %s |", name, s.n,
+                s.min, s.median, s.p99, s.max, s.median / (wire_us + compute_us),
+                judge ? (s.median <= target_us ? "median MET" : "median NOT MET") : "n/a"));
+  };
+  if (f.rt1.ok)
+    row("`--speed 1` (real time, UART at 115200), replay, 20 ms gap", stats(f.rt1.rtt_us), true);
+  else
+    rep.say("| `--speed 1` | failed: " + f.rt1.error + " |");
+  if (f.rtl.ok)
+    row("`--speed lockstep`, replay", stats(f.rtl.rtt_us), false);
+  else
+    rep.say("| `--speed lockstep` replay | failed: " + f.rtl.error + " |");
+  row("`--speed lockstep`, sim closed loop", stats(f.ls.rtt_us), false);
+  rep.say("");
+  if (f.rt1.ok) rep.say("speed 1 adapter: " + f.rt1.hil_summary);
+  rep.say("lockstep adapter: " + f.ls.hil_summary);
+  rep.say("");
+}
+
+void report_emulation(const Figures& f, double f_cpu, Report& rep) {
+  const LockstepRun& ls = f.ls;
+  const double cycles = json_num(ls.report, "cycles"), emu_s = json_num(ls.report, "emulated_s");
+  rep.say("### (c) emulation speed and real-time factor (sim lockstep + echorig-hil + "
+          "echorig-avr --speed lockstep)");
+  rep.say("");
+  rep.say(fmt("Run: finished '%s' at tick %lld, %.1f s simulated in %.2f s wall (sim process): "
+              "real-time factor %.1fx.",
+              ls.finish.c_str(), static_cast<long long>(ls.ticks), ls.sim_time_s, ls.sim_wall_s,
+              ls.sim_time_s / ls.sim_wall_s));
+  rep.say(fmt("echorig-avr: %.0f cycles = %.2f s emulated, CPU %.2f s (wall %.2f s): %.1f "
+              "emulated MHz per host core (%.1fx the 14.7456 MHz chip per core); CPU: sim %.2f "
+              "s, adapter %.2f s.",
+              cycles, emu_s, ls.avr_cpu_s, ls.avr_wall_s, cycles / ls.avr_cpu_s / 1e6,
+              cycles / ls.avr_cpu_s / f_cpu, ls.sim_cpu_s, ls.hil_cpu_s));
+  rep.say(fmt("In-process Board (no pty, no pacing), real firmware answering the run's SENSOR "
+              "frames: %.0f cycles in %.2f s CPU = %.1f emulated MHz per host core.",
+              f.fw.mcu_cycles, f.fw.cpu_s, f.fw.mcu_cycles / f.fw.cpu_s / 1e6));
+}
+
+/// The report as markdown (also on stdout, after the machine-readable lines).
+std::string report(const Figures& f) {
+  const double f_cpu = json_num(f.ls.report, "f_cpu_hz");
+  const double us_per_cycle = 1e6 / f_cpu;
+  const Stats wf = stats(f.wf.cycles), wfp = mode_stats(f.modes[1]), wfl = mode_stats(f.modes[2]);
+  std::printf("wf_step cycles: min %.0f median %.0f max %.0f\n", wf.min, wf.median, wf.max);
+  std::printf("wf_step cycles (point goal): min %.0f median %.0f max %.0f\n", wfp.min, wfp.median,
+              wfp.max);
+  std::printf("wf_step cycles (line goal): min %.0f median %.0f max %.0f\n", wfl.min, wfl.median,
+              wfl.max);
+  Report rep;
+  rep.say("## bench_hil_loop results");
+  rep.say("");
+  rep.say(fmt("F_CPU %.4f MHz (from echorig-avr's report); paper scenario, %zu recorded ticks.",
+              f_cpu / 1e6, f.recorded_ticks));
+  rep.say("");
+  rep.say("### (a) control-step cost on the ATmega162");
+  rep.say("");
+  report_cost_table(f, us_per_cycle, rep);
+  rep.say("");
+  report_mode_table(f, rep);
+  report_targets(f, rep);
+  report_round_trips(f, stats(f.fw.cycles).median * us_per_cycle, rep);
+  report_emulation(f, f_cpu, rep);
+  return rep.md;
+}
+
+std::string size_report_line() {
+  std::string p = kElf;
+  const size_t dot = p.rfind(".elf");
+  if (dot != std::string::npos) p = p.substr(0, dot) + ".size.txt";
+  return last_line_with(slurp(p), "flash ");
+}
+
+/// Every measurement, in `dir`. false with `err` on the first that fails.
+bool measure(const Options& o, const std::string& dir, Figures* f, std::string* err) {
+  auto rec = record_native_run(kSim, kCtl, kScenario, url_for_port(o.port), dir, 60.0, err);
+  if (!rec) return (*err = "recording failed: " + *err), false;
+  f->recorded_ticks = rec->ticks.size();
+  const std::string d1 = dir + "/lockstep", d2 = dir + "/speed1", d3 = dir + "/lockstep-replay";
+  for (const auto& d : {d1, d2, d3}) mkdir(d.c_str(), 0755);
+  f->ls = run_lockstep(url_for_port(o.port + 1), d1);
+  if (!f->ls.ok) return (*err = "lockstep run failed: " + f->ls.error), false;
+  UartLog ulog;
+  if (!parse_uart_log(d1 + "/uart.log", &ulog, err)) return false;
+  if (!replay_firmware(ulog, &f->fw, err)) return (*err = "real firmware: " + *err), false;
+  if (!replay_wfstep(ulog, &f->wf, err)) return (*err = "wfstep firmware: " + *err), false;
+  if (!measure_modes(&f->modes, err)) return false;
+  f->rt1 = run_replay_rtt(*rec, "1", o.rtt_ticks, 0.02, url_for_port(o.port + 2), d2);
+  f->rtl = run_replay_rtt(*rec, "lockstep", 0, 0.0, url_for_port(o.port + 3), d3);
+  f->size_line = size_report_line();
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  const int rc = parse_args(argc, argv, &o);
+  if (rc >= 0) return rc;
   for (const auto& f : {kElf, kWfElf}) {
     if (f.empty() || !path_exists(f)) {
       std::fprintf(stderr, "bench_hil_loop: firmware %s not built\n", f.c_str());
@@ -523,281 +830,27 @@ int main(int argc, char** argv) {
     }
   }
   const std::string dir = make_tmpdir("echorig-bench-loop");
-  std::string md;
-  auto say = [&](const std::string& s) {
-    md += s + "\n";
-    std::printf("%s\n", s.c_str());
-    std::fflush(stdout);
-  };
+  Figures fig;
   std::string err;
-
-  // ---- 0. a recorded paper run (sensor stream for the replays)
-  auto rec = record_native_run(kSim, kCtl, kScenario, url_for_port(port), dir, 60.0, &err);
-  if (!rec) {
-    std::fprintf(stderr, "bench_hil_loop: recording failed: %s\n", err.c_str());
-    return 1;
-  }
-
-  // ---- 1. the full firmware scenario in lockstep pacing
-  const std::string d1 = dir + "/lockstep";
-  mkdir(d1.c_str(), 0755);
-  const LockstepRun ls = run_lockstep(url_for_port(port + 1), d1);
-  if (!ls.ok) {
-    std::fprintf(stderr, "bench_hil_loop: lockstep run failed: %s\n", ls.error.c_str());
-    return 1;
-  }
-  const double f_cpu = json_num(ls.report, "f_cpu_hz");
-  const double cycles = json_num(ls.report, "cycles");
-  const double emu_s = json_num(ls.report, "emulated_s");
-  const size_t tk = ls.report.find("\"ticks\"");
-  const double rep_n = json_num(ls.report, "count", tk), rep_min = json_num(ls.report, "min", tk),
-               rep_med = json_num(ls.report, "median", tk),
-               rep_max = json_num(ls.report, "max", tk);
-
-  // ---- 2. per SENSOR tick, in-process replay of the frames the MCU got
-  UartLog ulog;
-  if (!parse_uart_log(d1 + "/uart.log", &ulog, &err)) {
+  if (!measure(o, dir, &fig, &err)) {
     std::fprintf(stderr, "bench_hil_loop: %s\n", err.c_str());
     return 1;
   }
-  const auto sensors = sensors_of(ulog);
-  const auto logged_cmds = commands_of(ulog.from_mcu);
-  std::vector<double> fw_tick_cycles;
-  size_t fw_same = 0, fw_cmp = 0;
-  double fw_cpu = 0, fw_cycles = 0;
-  {
-    auto mcu = load_mcu(kElf, "", &err);
-    if (!mcu || !load_params(*mcu, ulog, &err)) {
-      std::fprintf(stderr, "bench_hil_loop: real firmware in-process: %s\n", err.c_str());
-      return 1;
-    }
-    const double c0 = thread_cpu_s();
-    const uint64_t cyc0 = mcu->board->cycle();
-    for (const auto& s : sensors) {
-      const size_t before = mcu->board->tick_cycles().size();
-      auto body = mcu->exchange(wire_of(s), HIL_T_COMMAND);
-      if (!body) {
-        std::fprintf(stderr, "bench_hil_loop: real firmware: no COMMAND\n");
-        return 1;
-      }
-      const auto& tc = mcu->board->tick_cycles();
-      if (tc.size() == before + 1) fw_tick_cycles.push_back(tc.back());
-      hil_frame_t hf{HIL_PROTOCOL_VERSION, HIL_T_COMMAND, static_cast<uint8_t>(body->size()),
-                     body->data()};
-      hil_command_t c;
-      if (hil_unpack_command(&hf, &c) == HIL_OK) {
-        auto it = logged_cmds.find(c.tick);
-        if (it != logged_cmds.end()) {
-          fw_cmp++;
-          if (same_out(it->second.out, c.out)) fw_same++;
-        }
-      }
-    }
-    fw_cpu = thread_cpu_s() - c0;
-    fw_cycles = static_cast<double>(mcu->board->cycle() - cyc0);
-  }
-
-  // ---- 3. wf_step alone (bench firmware, PA0 pulse around the call)
-  std::vector<double> wf_cycles;
-  size_t wf_same = 0, wf_cmp = 0;
-  double wf_overhead = 0;
-  {
-    auto mcu = load_mcu(kWfElf, "PA0", &err);
-    if (!mcu) {
-      std::fprintf(stderr, "bench_hil_loop: wfstep firmware: %s\n", err.c_str());
-      return 1;
-    }
-    const auto& pin = mcu->board->pins()[0];
-    if (pin.edges < 2) {
-      std::fprintf(stderr, "bench_hil_loop: wfstep firmware: no calibration pulse on PA0\n");
-      return 1;
-    }
-    wf_overhead = static_cast<double>(pin.high_cycles);
-    if (!load_params(*mcu, ulog, &err)) {
-      std::fprintf(stderr, "bench_hil_loop: wfstep firmware: %s\n", err.c_str());
-      return 1;
-    }
-    for (const auto& s : sensors) {
-      const uint64_t edges = pin.edges;
-      auto body = mcu->exchange(wire_of(s), HIL_T_COMMAND);
-      if (!body || pin.edges != edges + 2) {
-        std::fprintf(stderr, "bench_hil_loop: wfstep firmware: no answer / pulse\n");
-        return 1;
-      }
-      wf_cycles.push_back(static_cast<double>(pin.high_cycles) - wf_overhead);
-      hil_frame_t hf{HIL_PROTOCOL_VERSION, HIL_T_COMMAND, static_cast<uint8_t>(body->size()),
-                     body->data()};
-      hil_command_t c;
-      if (hil_unpack_command(&hf, &c) == HIL_OK) {
-        auto it = logged_cmds.find(c.tick);
-        if (it != logged_cmds.end()) {
-          wf_cmp++;
-          if (same_out(it->second.out, c.out)) wf_same++;
-        }
-      }
-    }
-  }
-
-  // ---- 3b. wf_step alone, every goal mode, on the paper run and on one
-  // with two obstacles (Steps 1-4 twice, the point approach after each)
-  std::vector<ModeRun> modes;
-  for (const char* file : {"paper-hexagon.yaml", "two-obstacles.yaml"}) {
-    for (const char* goal : {"area", "point", "line"}) {
-      std::string mode_err;
-      modes.push_back(mode_cycles(file, goal, &mode_err));
-      if (!mode_err.empty()) {
-        std::fprintf(stderr, "bench_hil_loop: %s, %s goal: %s\n", file, goal, mode_err.c_str());
-        return 1;
-      }
-    }
-  }
-  const echorig::testing::AvrLoopResult& pt = modes[1].r;  // paper, point goal
-  const echorig::testing::AvrLoopResult& ln = modes[2].r;  // paper, line goal
-  double modes_max = 0;
-  int64_t modes_ticks = 0, modes_mismatches = 0;
-  for (const auto& m : modes) {
-    for (uint32_t c : m.r.cycles) modes_max = std::max(modes_max, static_cast<double>(c));
-    modes_ticks += m.r.ticks;
-    modes_mismatches += m.r.mismatches;
-  }
-
-  // ---- 4. round trips (replay of the recorded stream)
-  const std::string d2 = dir + "/speed1", d3 = dir + "/lockstep-replay";
-  mkdir(d2.c_str(), 0755);
-  mkdir(d3.c_str(), 0755);
-  const SpeedRun rt1 = run_replay_rtt(*rec, "1", rtt_ticks, 0.02, url_for_port(port + 2), d2);
-  const SpeedRun rtl = run_replay_rtt(*rec, "lockstep", 0, 0.0, url_for_port(port + 3), d3);
-
-  // ---- 5. sizes
-  std::string size_line;
-  {
-    std::string p = kElf;
-    const size_t dot = p.rfind(".elf");
-    if (dot != std::string::npos) p = p.substr(0, dot) + ".size.txt";
-    size_line = last_line_with(slurp(p), "flash ");
-  }
-
-  // ---------------------------------------------------------------- report
-  const Stats fw = stats(fw_tick_cycles), wf = stats(wf_cycles),
-              wfp = stats(std::vector<double>(pt.cycles.begin(), pt.cycles.end())),
-              wfl = stats(std::vector<double>(ln.cycles.begin(), ln.cycles.end()));
-  const double us_per_cycle = 1e6 / f_cpu;
-  const double wire_sensor_us = HIL_WIRE_LEN(26) * kBitsPerByte / kBaud * 1e6;
-  const double wire_cmd_us = HIL_WIRE_LEN(17) * kBitsPerByte / kBaud * 1e6;
-  const double wire_us = wire_sensor_us + wire_cmd_us;
-  const double compute_us = fw.median * us_per_cycle;
-  const double target_us = 1.5 * wire_us + compute_us;
-  const Stats r1 = stats(rt1.rtt_us), rl = stats(rtl.rtt_us), rls = stats(ls.rtt_us);
-
-  // machine-readable lines (wf_step alone, the paper run, each goal mode)
-  std::printf("wf_step cycles: min %.0f median %.0f max %.0f\n", wf.min, wf.median, wf.max);
-  std::printf("wf_step cycles (point goal): min %.0f median %.0f max %.0f\n", wfp.min, wfp.median,
-              wfp.max);
-  std::printf("wf_step cycles (line goal): min %.0f median %.0f max %.0f\n", wfl.min, wfl.median,
-              wfl.max);
-  say("## bench_hil_loop results");
-  say("");
-  say(fmt("F_CPU %.4f MHz (from echorig-avr's report); paper scenario, %zu recorded ticks.",
-          f_cpu / 1e6, rec->ticks.size()));
-  say("");
-  say("### (a) control-step cost on the ATmega162");
-  say("");
-  say("| measurement | ticks | min | median | max | median at F_CPU |");
-  say("|---|---|---|---|---|---|");
-  say(fmt("| echorig-avr `--report`, full lockstep run (all answered frames incl. PARAMS/ACK) "
-          "| %.0f | %.0f | %.0f | %.0f | %.1f us |",
-          rep_n, rep_min, rep_med, rep_max, rep_med * us_per_cycle));
-  say(fmt("| firmware, per SENSOR tick (frame end read -> first COMMAND byte: decode + wf_step "
-          "+ PWM update + encode) | %zu | %.0f | %.0f | %.0f | %.1f us |",
-          fw.n, fw.min, fw.median, fw.max, fw.median * us_per_cycle));
-  say(fmt("| wf_step alone (wfstep.elf, PA0 pulse, minus %.0f cycles pulse overhead) | %zu | %.0f "
-          "| %.0f | %.0f | %.1f us |",
-          wf_overhead, wf.n, wf.min, wf.median, wf.max, wf.median * us_per_cycle));
-  say(fmt("| wf_step alone, point goal (same scenario, goal = point, in-process closed loop) | %zu "
-          "| %.0f | %.0f | %.0f | %.1f us |",
-          wfp.n, wfp.min, wfp.median, wfp.max, wfp.median * us_per_cycle));
-  say(fmt("| wf_step alone, line goal (same scenario, goal = line, in-process closed loop) | %zu "
-          "| %.0f | %.0f | %.0f | %.1f us |",
-          wfl.n, wfl.min, wfl.median, wfl.max, wfl.median * us_per_cycle));
-  say("");
-  say("wf_step alone per goal mode and step (wfstep.elf, in-process closed loop; median / max "
-      "cycles of the ticks that began in that step):");
-  say("");
-  say("| scenario | goal | ticks | all | Step 1 | Step 2 | Step 3 | Step 4 |");
-  say("|---|---|---|---|---|---|---|---|");
-  for (const auto& m : modes)
-    say(fmt("| %s | %s | %lld | %s | %s | %s | %s | %s |", m.scenario.c_str(), m.goal.c_str(),
-            static_cast<long long>(m.r.ticks), med_max(m.r, -1).c_str(), med_max(m.r, 1).c_str(),
-            med_max(m.r, 2).c_str(), med_max(m.r, 3).c_str(), med_max(m.r, 4).c_str()));
-  say("");
-  say(fmt("Target <= 2000 cycles per step (125 us at 16 MHz; 135.6 us at 14.7456 MHz): wf_step "
-          "alone max %.0f cycles -> %s, point goal max %.0f -> %s, line goal max %.0f -> %s, "
-          "every mode and scenario above max %.0f -> %s; whole firmware tick max %.0f cycles -> %s.",
-          wf.max, wf.max <= 2000 ? "MET" : "NOT MET", wfp.max, wfp.max <= 2000 ? "MET" : "NOT MET",
-          wfl.max, wfl.max <= 2000 ? "MET" : "NOT MET", modes_max,
-          modes_max <= 2000 ? "MET" : "NOT MET", fw.max, fw.max <= 2000 ? "MET" : "NOT MET"));
-  say(fmt("Check: in-process firmware COMMANDs equal to the lockstep run's %zu/%zu; wf_step on "
-          "the AVR (wfstep.elf) equal to the firmware's COMMANDs %zu/%zu; goal-mode runs: host "
-          "core == AVR in %lld/%lld ticks.",
-          fw_same, fw_cmp, wf_same, wf_cmp, static_cast<long long>(modes_ticks - modes_mismatches),
-          static_cast<long long>(modes_ticks)));
-  say(fmt("Size: %s", size_line.empty() ? "(size report not found)" : size_line.c_str()));
-  say("");
-  say("### (b) round trip SONAR published -> WHEEL_CMD received (LCM side)");
-  say("");
-  say(fmt("Wire time at 115200 8N1: SENSOR %d B = %.0f us, COMMAND %d B = %.0f us, both %.0f us; "
-          "MCU compute (median firmware tick) %.0f us; target <= 1.5 x wire + compute = %.0f us.",
-          static_cast<int>(HIL_WIRE_LEN(26)), wire_sensor_us, static_cast<int>(HIL_WIRE_LEN(17)), wire_cmd_us, wire_us, compute_us,
-          target_us));
-  say("");
-  say("| pacing | ticks | min | median | p99 | max | median / (wire + compute) | target |");
-  say("|---|---|---|---|---|---|---|---|");
-  auto row = [&](const char* name, const Stats& s, bool judge) {
-    say(fmt("| %s | %zu | %.0f us | %.0f us | %.0f us | %.0f us | %.2f | %s |", name, s.n, s.min,
-            s.median, s.p99, s.max, s.median / (wire_us + compute_us),
-            judge ? (s.median <= target_us ? "median MET" : "median NOT MET") : "n/a"));
-  };
-  if (rt1.ok)
-    row("`--speed 1` (real time, UART at 115200), replay, 20 ms gap", r1, true);
-  else
-    say("| `--speed 1` | failed: " + rt1.error + " |");
-  if (rtl.ok)
-    row("`--speed lockstep`, replay", rl, false);
-  else
-    say("| `--speed lockstep` replay | failed: " + rtl.error + " |");
-  row("`--speed lockstep`, sim closed loop", rls, false);
-  say("");
-  if (rt1.ok) say("speed 1 adapter: " + rt1.hil_summary);
-  say("lockstep adapter: " + ls.hil_summary);
-  say("");
-  say("### (c) emulation speed and real-time factor (sim lockstep + echorig-hil + echorig-avr "
-      "--speed lockstep)");
-  say("");
-  say(fmt("Run: finished '%s' at tick %lld, %.1f s simulated in %.2f s wall (sim process): "
-          "real-time factor %.1fx.",
-          ls.finish.c_str(), static_cast<long long>(ls.ticks), ls.sim_time_s, ls.sim_wall_s,
-          ls.sim_time_s / ls.sim_wall_s));
-  say(fmt("echorig-avr: %.0f cycles = %.2f s emulated, CPU %.2f s (wall %.2f s): %.1f emulated "
-          "MHz per host core (%.1fx the 14.7456 MHz chip per core); CPU: sim %.2f s, adapter "
-          "%.2f s.",
-          cycles, emu_s, ls.avr_cpu_s, ls.avr_wall_s, cycles / ls.avr_cpu_s / 1e6,
-          cycles / ls.avr_cpu_s / f_cpu, ls.sim_cpu_s, ls.hil_cpu_s));
-  say(fmt("In-process Board (no pty, no pacing), real firmware answering the run's SENSOR "
-          "frames: %.0f cycles in %.2f s CPU = %.1f emulated MHz per host core.",
-          fw_cycles, fw_cpu, fw_cycles / fw_cpu / 1e6));
-  if (!out_path.empty()) {
-    std::ofstream o(out_path);
-    o << md;
-    if (!o) {
-      std::fprintf(stderr, "bench_hil_loop: cannot write %s\n", out_path.c_str());
+  const std::string md = report(fig);
+  if (!o.out_path.empty()) {
+    std::ofstream out(o.out_path);
+    out << md;
+    if (!out) {
+      std::fprintf(stderr, "bench_hil_loop: cannot write %s\n", o.out_path.c_str());
       return 1;
     }
   }
-  if (keep) {
+  if (o.keep) {
     std::printf("(work files kept in %s)\n", dir.c_str());
     return 0;
   }
-  std::string rm = "rm -rf '" + dir + "'";
-  if (std::system(rm.c_str()) != 0) std::fprintf(stderr, "bench_hil_loop: could not remove %s\n", dir.c_str());
+  const std::string rm = "rm -rf '" + dir + "'";
+  if (std::system(rm.c_str()) != 0)
+    std::fprintf(stderr, "bench_hil_loop: could not remove %s\n", dir.c_str());
   return 0;
 }
