@@ -11,7 +11,7 @@ using namespace run_test;
 
 // ---------------------------------------------------------------- firmware
 // sim + echorig-hil + echorig-avr running the real ATmega162 ELF: three
-// processes plus the logger (issue 5's "in the loop" run).
+// processes plus the logger (the firmware "in the loop" run).
 TEST(RunFirmware, PaperScenarioSucceedsWithTheEmulatedFirmware) {
   ScopedDir scoped;
   const std::string& dir = scoped.path;

@@ -1,4 +1,4 @@
-# Firmware-in-the-loop benchmarks (issue 5), a plain reporting program:
+# Firmware-in-the-loop benchmarks, a plain reporting program:
 #   bench_hil_loop [--out FILE] [--port-base P]   (or: the target bench_hil_loop_report)
 # cycles per control tick (echorig-avr report + per SENSOR tick), wf_step alone
 # on the ATmega162 (bench firmware wfstep.elf; area and point goal), flash/RAM, round trip vs wire

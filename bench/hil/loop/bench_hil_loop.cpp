@@ -1,4 +1,4 @@
-// bench_hil_loop: the firmware-in-the-loop figures of issue 5 (a plain
+// bench_hil_loop: the firmware-in-the-loop figures (a plain
 // reporting program, not a pass/fail test). Prints a Markdown report (and
 // writes it to --out FILE) with:
 //

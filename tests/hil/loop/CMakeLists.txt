@@ -1,4 +1,4 @@
-# Firmware in the loop (issue 5): the recorded sensor stream of a paper run
+# Firmware in the loop: the recorded sensor stream of a paper run
 # fed to the native controller and to the real ATmega162 ELF in echorig-avr
 # (via echorig-hil) gives identical commands, tick for tick (label hil,
 # LCM ports 17950-17999). Without simavr / avr-gcc / the firmware / one of
