@@ -7,6 +7,10 @@
  * docs/paper-reproduction.md. */
 #include "echorig/control/wallfollow.h"
 
+#include <math.h>
+
+#define WF_REF_PI 3.14159265358979323846
+
 /* Internal flag bits of wf_state_t.flags. */
 #define WF_F_PREV_AZ 0x01u  /* prev_az_ddeg holds a valid reading */
 #define WF_F_E_PREV 0x02u   /* e_prev_mm holds e_{k-1} of a valid echo */
@@ -193,24 +197,14 @@ static uint16_t wf_angle_add(uint16_t a, int16_t delta) {
  * computes the same values the plain way, so that everything else stays
  * compared bit for bit. */
 
-/* round(16384 sin(0.8 k deg)), k = 0..113 */
-static const uint16_t wf_sin_knots[114] = {
-    0u,     229u,   457u,   686u,   915u,   1143u,  1371u,  1599u,  1826u,  2053u,
-    2280u,  2507u,  2732u,  2958u,  3182u,  3406u,  3630u,  3853u,  4075u,  4296u,
-    4516u,  4735u,  4954u,  5172u,  5388u,  5604u,  5818u,  6031u,  6243u,  6454u,
-    6664u,  6872u,  7079u,  7285u,  7489u,  7692u,  7893u,  8093u,  8291u,  8487u,
-    8682u,  8875u,  9067u,  9256u,  9444u,  9630u,  9814u,  9997u,  10177u, 10355u,
-    10531u, 10706u, 10878u, 11048u, 11216u, 11381u, 11545u, 11706u, 11865u, 12021u,
-    12176u, 12328u, 12477u, 12624u, 12769u, 12911u, 13050u, 13187u, 13322u, 13454u,
-    13583u, 13710u, 13833u, 13955u, 14073u, 14189u, 14302u, 14412u, 14520u, 14624u,
-    14726u, 14825u, 14921u, 15014u, 15104u, 15191u, 15275u, 15356u, 15435u, 15510u,
-    15582u, 15651u, 15717u, 15780u, 15840u, 15897u, 15951u, 16002u, 16049u, 16094u,
-    16135u, 16173u, 16208u, 16240u, 16269u, 16294u, 16317u, 16336u, 16352u, 16364u,
-    16374u, 16380u, 16384u, 16384u};
+/* round(16384 sin(0.8 k deg)): the core's table, computed here */
+static uint16_t wf_sin_knot(unsigned k) {
+  return (uint16_t)lround(16384.0 * sin(k * 0.8 * WF_REF_PI / 180.0));
+}
 
 /* sin(a ddeg) in Q14, 0 <= a <= 900: linear between knots, rounded half up */
 static uint16_t wf_sin_ddeg(uint16_t a) {
-  uint16_t lo = wf_sin_knots[a / 8u], hi = wf_sin_knots[a / 8u + 1u];
+  uint16_t lo = wf_sin_knot(a / 8u), hi = wf_sin_knot(a / 8u + 1u);
   return (uint16_t)(lo + ((uint32_t)(hi - lo) * (a % 8u) + 4u) / 8u);
 }
 
@@ -233,12 +227,10 @@ static void wf_sincos(uint16_t az, int16_t *east, int16_t *north) {
   }
 }
 
-/* round(8 atan(j / 32)) in ddeg (Q3), j = 0..33 */
-static const uint16_t wf_atan_knots[34] = {
-    0u,    143u,  286u,  428u,  570u,  710u,  850u,  987u,  1123u, 1257u,
-    1388u, 1518u, 1644u, 1769u, 1890u, 2009u, 2125u, 2238u, 2349u, 2456u,
-    2560u, 2662u, 2761u, 2857u, 2950u, 3040u, 3128u, 3212u, 3295u, 3375u,
-    3452u, 3527u, 3600u, 3671u};
+/* round(8 atan(j / 32)) in ddeg (Q3): the core's table, computed here */
+static uint32_t wf_atan_knot(unsigned j) {
+  return (uint32_t)lround(8.0 * 1800.0 / WF_REF_PI * atan(j / 32.0));
+}
 
 /* Azimuth (ddeg, clockwise from north) of the vector (east dx, north dy),
  * |dx|, |dy| <= 32767, not both 0: atan of the octant's ratio
@@ -250,8 +242,8 @@ static uint16_t wf_bearing(int16_t dx, int16_t dy) {
   uint32_t lo, hi;
   if (mx == 0u) return 0;
   t = (uint16_t)wf_udiv((uint32_t)mn << 14, mx); /* Q14, 0..16384 */
-  lo = wf_atan_knots[t / 512u];
-  hi = wf_atan_knots[t / 512u + 1u];
+  lo = wf_atan_knot(t / 512u);
+  hi = wf_atan_knot(t / 512u + 1u);
   a = (uint16_t)((lo + ((hi - lo) * ((t % 512u) / 2u) + 128u) / 256u + 4u) / 8u);
   if (ax > ay) a = (uint16_t)(900u - a);
   if (dy < 0) a = (uint16_t)(1800u - a);
