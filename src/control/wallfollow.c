@@ -139,49 +139,37 @@ static int32_t wf_round_div8(int32_t num) {
   return -(int32_t)(((uint32_t)(-num) + 4u) >> 3);
 }
 
-/* (a * b) / 65536 rounded to nearest (halves away from zero), saturated to +-0x7FFFFFFF; pure
- * 32-bit arithmetic (16x16 partial products), identical on every target.
- * Not inlined: its callers' fast paths would otherwise save all the
- * registers this general path needs on every call. */
+/* r + t, or 0xFFFFFFFF once the sum passes 0x7FFFFFFF (and from then on:
+ * 0xFFFFFFFF + t carries). */
+WF_NOINLINE
+static uint32_t wf_add_sat(uint32_t r, uint32_t t) {
+  r += t;
+  return r < t || r > 0x7FFFFFFFu ? 0xFFFFFFFFu : r;
+}
+
+/* (a * b) / 65536 rounded to nearest (halves away from zero), saturated to
+ * +-0x7FFFFFFF; pure 32-bit arithmetic on 16x16 partial products, identical
+ * on every target: |a| |b| / 2^16 = (ah bh << 16) + ah bl + al bh +
+ * al bl / 2^16, and only the last term has a fraction, so rounding it alone
+ * rounds the sum. Only wf_pd_term_any (gains of 1.0 or more, errors beyond
+ * the gate) calls it: written for flash, not for speed. Not inlined: its
+ * caller's fast paths would otherwise save all the registers it needs. */
 WF_NOINLINE
 static int32_t wf_mul_q16(int32_t a, int32_t b) {
-  uint32_t ua, ub, r, t;
-  uint16_t ah, al, bh, bl; /* 16-bit halves: 16x16->32 products on the AVR */
-  int neg = 0;
-  if (a < 0) {
-    ua = (uint32_t)(-(a + 1)) + 1u;
-    neg = !neg;
-  } else {
-    ua = (uint32_t)a;
-  }
-  if (b < 0) {
-    ub = (uint32_t)(-(b + 1)) + 1u;
-    neg = !neg;
-  } else {
-    ub = (uint32_t)b;
-  }
+  uint32_t ua = (uint32_t)a, ub = (uint32_t)b, r, t;
+  uint8_t neg = (uint8_t)((uint8_t)(ua >> 24) ^ (uint8_t)(ub >> 24)) & 0x80u;
+  uint16_t ah, al, bh, bl;
+  if (a < 0) ua = 0u - ua;
+  if (b < 0) ub = 0u - ub;
   ah = (uint16_t)(ua >> 16);
-  al = (uint16_t)(ua & 0xFFFFu);
+  al = (uint16_t)ua;
   bh = (uint16_t)(ub >> 16);
-  bl = (uint16_t)(ub & 0xFFFFu);
-  /* result = (ah*bh << 16) + ah*bl + al*bh + round(al*bl / 2^16) */
-  r = 0; /* a zero half skips its products (the usual case: small gains) */
-  if (ah) {
-    t = bh ? wf_mul16(ah, bh) : 0u;
-    if (t >= 0x8000u) return neg ? -0x7FFFFFFFL : 0x7FFFFFFFL;
-    r = t << 16;
-    t = wf_mul16(ah, bl);
-    if (t > 0x7FFFFFFFu - r) return neg ? -0x7FFFFFFFL : 0x7FFFFFFFL;
-    r += t;
-  }
-  if (bh) {
-    t = wf_mul16(al, bh);
-    if (t > 0x7FFFFFFFu - r) return neg ? -0x7FFFFFFFL : 0x7FFFFFFFL;
-    r += t;
-  }
-  t = (wf_mul16(al, bl) + 0x8000u) >> 16; /* the only fractional partial: round it */
-  if (t > 0x7FFFFFFFu - r) return neg ? -0x7FFFFFFFL : 0x7FFFFFFFL;
-  r += t;
+  bl = (uint16_t)ub;
+  r = (wf_mul16(al, bl) + 0x8000u) >> 16;
+  t = wf_mul16(ah, bh);
+  r = t >= 0x8000u ? 0xFFFFFFFFu : wf_add_sat(r, t << 16);
+  r = wf_add_sat(wf_add_sat(r, wf_mul16(ah, bl)), wf_mul16(al, bh));
+  if (r > 0x7FFFFFFFu) r = 0x7FFFFFFFu;
   return neg ? -(int32_t)r : (int32_t)r;
 }
 

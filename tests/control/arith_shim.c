@@ -13,6 +13,7 @@
 uint16_t wf_arith_echo_for(uint32_t mm, uint16_t c) { return wf_echo_for(mm, c); }
 uint32_t wf_arith_udiv(uint32_t n, uint16_t d) { return wf_udiv(n, d); }
 uint32_t wf_arith_pd_mag(uint16_t k, uint16_t ax) { return wf_pd_mag(k, ax); }
+int32_t wf_arith_mul_q16(int32_t a, int32_t b) { return wf_mul_q16(a, b); }
 int16_t wf_arith_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t lim) {
   return wf_blind_arc(s, p, lim);
 }

@@ -13,6 +13,7 @@ void wf_arith_init(wf_state_t *s, const wf_params_t *p);
 uint16_t wf_arith_echo_for(uint32_t mm, uint16_t c);
 uint32_t wf_arith_udiv(uint32_t n, uint16_t d);
 uint32_t wf_arith_pd_mag(uint16_t k, uint16_t ax);
+int32_t wf_arith_mul_q16(int32_t a, int32_t b);
 int16_t wf_arith_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t lim);
 void wf_arith_sincos(uint16_t az, int16_t *east, int16_t *north);
 int16_t wf_arith_q10_mm(int32_t x);

@@ -105,7 +105,38 @@ uint32_t old_pd_mag(uint16_t k, uint16_t ax) {
   return r + static_cast<uint32_t>(k) * (m >> 16);
 }
 
+// (a * b) / 65536 rounded to nearest, halves away from zero, saturated to
+// +-0x7FFFFFFF, in 64 bits (oracle of wf_mul_q16's partial products).
+int32_t old_mul_q16(int32_t a, int32_t b) {
+  const uint64_t ua = static_cast<uint64_t>(a < 0 ? -static_cast<int64_t>(a) : a);
+  const uint64_t ub = static_cast<uint64_t>(b < 0 ? -static_cast<int64_t>(b) : b);
+  const uint64_t r = std::min<uint64_t>((ua * ub + 0x8000u) >> 16, 0x7FFFFFFFu);
+  return (a < 0) != (b < 0) ? -static_cast<int32_t>(r) : static_cast<int32_t>(r);
+}
+
 }  // namespace
+
+// Signs, zero, the extremes, both sides of every saturation bound and of
+// each 16-bit half, and random operands of every magnitude.
+TEST(WallfollowArith, MulQ16EqualsTheRoundedSaturatedProduct) {
+  Rng g(34);
+  std::vector<int32_t> v = {0,      1,          2,           0x7FFF,     0x8000,  0xFFFF,
+                            0x10000, 0x10001,    0x7FFFFFFF,  INT32_MIN,  46340,   46341,
+                            0x16A09, 0xB504F3,   0xB504F4,    6553600,    0x7FFF0000,
+                            3,       0x8000000,  0x800000};
+  const size_t n = v.size();
+  for (size_t i = 0; i < n; ++i)
+    for (const int64_t w : {-static_cast<int64_t>(v[i]), static_cast<int64_t>(v[i]) - 1})
+      if (w >= INT32_MIN && w <= INT32_MAX) v.push_back(static_cast<int32_t>(w));
+  for (int i = 0; i < 300; ++i) {
+    const int bits = static_cast<int>(uni(g, 0, 31));
+    int32_t x = static_cast<int32_t>(uni(g, 0, 0xFFFFFFFFu) >> (31 - bits) >> 1);
+    v.push_back(uni(g, 0, 1) ? -x : x);
+  }
+  for (const int32_t a : v)
+    for (const int32_t b : v)
+      ASSERT_EQ(old_mul_q16(a, b), wf_arith_mul_q16(a, b)) << "a " << a << " b " << b;
+}
 
 // Every |x| below 2^15 (both sides of the 16-bit path's bound 655) with
 // edge and random gains below 2^16.

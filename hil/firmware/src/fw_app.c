@@ -252,15 +252,23 @@ static void on_frame(fw_app_t *a, const hil_frame_t *f) {
   }
 }
 
+/* Saturated to 16 bits. Out of line: five inline copies of the 32-bit
+ * compare cost several times the calls (flash is what the ATmega162
+ * lacks; this runs after the answer, off the critical path). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static uint16_t sat16(uint32_t x) {
+  return x > 0xFFFFu ? (uint16_t)0xFFFFu : (uint16_t)x;
+}
+
 static void sync_decoder_stats(fw_app_t *a) {
   const hil_decoder_stats_t *d = &a->dec.stats;
-#define SAT(x) ((x) > 0xFFFFu ? (uint16_t)0xFFFFu : (uint16_t)(x))
-  a->st.crc_errors = SAT(d->crc_errors);
-  a->st.framing_errors = SAT(d->framing_errors);
-  a->st.version_errors = SAT(d->version_errors);
-  a->st.type_errors = SAT(d->type_errors);
-  a->st.length_errors = SAT(d->length_errors);
-#undef SAT
+  a->st.crc_errors = sat16(d->crc_errors);
+  a->st.framing_errors = sat16(d->framing_errors);
+  a->st.version_errors = sat16(d->version_errors);
+  a->st.type_errors = sat16(d->type_errors);
+  a->st.length_errors = sat16(d->length_errors);
 }
 
 /* Decode what has arrived, at most FW_RX_BUDGET bytes per main-loop pass:

@@ -718,14 +718,16 @@ static void restart(hil_decoder_t *d) {
 }
 
 static int reject(hil_decoder_t *d, uint8_t code) {
+  uint32_t *n; /* one 32-bit increment, not one per case */
   d->last_error = code;
   switch (code) {
-    case HIL_E_CRC: ++d->stats.crc_errors; break;
-    case HIL_E_VERSION: ++d->stats.version_errors; break;
-    case HIL_E_TYPE: ++d->stats.type_errors; break;
-    case HIL_E_LENGTH: ++d->stats.length_errors; break;
-    default: ++d->stats.framing_errors; break;
+    case HIL_E_CRC: n = &d->stats.crc_errors; break;
+    case HIL_E_VERSION: n = &d->stats.version_errors; break;
+    case HIL_E_TYPE: n = &d->stats.type_errors; break;
+    case HIL_E_LENGTH: n = &d->stats.length_errors; break;
+    default: n = &d->stats.framing_errors; break;
   }
+  ++*n;
   ++d->stats.resyncs;
   return HIL_DEC_ERROR;
 }
