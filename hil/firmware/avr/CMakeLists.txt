@@ -34,13 +34,6 @@ find_path(SIMAVR_SECTION_DIR avr_mcu_section.h
   PATHS /usr/include/simavr/avr /usr/include/simavr NO_DEFAULT_PATH
   NO_CMAKE_FIND_ROOT_PATH)
 
-set(FW_NONCORE_OPT "" CACHE STRING "experiment")
-set_source_files_properties(
-  ${FW_DIR}/src/main_avr.c ${FW_DIR}/src/fw_app.c ${FW_DIR}/src/fw_sonar.c
-  ${FW_DIR}/src/fw_compass.c ${FW_DIR}/src/board_atmega162.c
-  ${ECHORIG_SOURCE_DIR}/hil/protocol/src/protocol.c
-  PROPERTIES COMPILE_OPTIONS "${FW_NONCORE_OPT}")
-
 function(fw_variant name)
   cmake_parse_arguments(V "" "" "DEFS" ${ARGN})
   add_executable(${name} ${FW_SOURCES})

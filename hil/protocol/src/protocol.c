@@ -79,6 +79,114 @@ static int32_t get_i32(const uint8_t *p) {
   return (int32_t)u;
 }
 
+/* ---------------------------------------------------------------- layouts */
+/* A body whose fields are consecutive little-endian integers is described
+ * once, by a layout: one byte per field in wire order, its offset in the C
+ * struct from the struct's first wire field (bits 0-5) and its width - 1
+ * (bits 6-7: 1, 2 or 4 bytes). One loop packs and one unpacks every such
+ * body on host and MCU alike (field-by-field code costs about five times
+ * the table in AVR flash). Tables live in program memory on the AVR (a
+ * const table would be copied to RAM at start-up). */
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#define HIL_FLASH PROGMEM
+#define HIL_FLASH_BYTE(a) pgm_read_byte(a)
+#else
+#define HIL_FLASH
+#define HIL_FLASH_BYTE(a) (*(a))
+#endif
+
+#define HIL_F(type, first, member)                                         \
+  ((uint8_t)((offsetof(type, member) - offsetof(type, first)) |          \
+             ((sizeof(((type *)0)->member) - 1u) << 6)))
+/* The first wire field of the struct at ptr, as the layouts' base (from
+ * the struct's own address: the fields after it are part of the object). */
+#define HIL_AT(ptr, type, first) ((uint8_t *)(ptr) + offsetof(type, first))
+#define HIL_CAT(ptr, type, first) ((const uint8_t *)(ptr) + offsetof(type, first))
+/* A layout's offsets fit its 6 bits: its last field's offset below 64. */
+#define HIL_LAYOUT_FITS(name, type, first, last) \
+  typedef char name[offsetof(type, last) - offsetof(type, first) < 64u ? 1 : -1]
+
+/* Pack n fields of the struct at src (from its first wire field). */
+static uint8_t *put_fields(uint8_t *p, const void *src, const uint8_t *lay, uint8_t n) {
+  const uint8_t *s = (const uint8_t *)src;
+  while (n-- > 0u) {
+    uint8_t e = HIL_FLASH_BYTE(lay), w = (uint8_t)((e >> 6) + 1u), i;
+    const uint8_t *f = s + (e & 0x3Fu);
+    uint32_t v = w == 1u ? *f : w == 2u ? *(const uint16_t *)(const void *)f
+                                        : *(const uint32_t *)(const void *)f;
+    ++lay;
+    for (i = 0; i < w; ++i) {
+      *p++ = (uint8_t)v;
+      v >>= 8;
+    }
+  }
+  return p;
+}
+
+/* Unpack n fields from p into the struct at dst (the exact-width signed
+ * fields are stored through their unsigned type: two's complement). */
+static const uint8_t *get_fields(const uint8_t *p, void *dst, const uint8_t *lay, uint8_t n) {
+  uint8_t *d = (uint8_t *)dst;
+  while (n-- > 0u) {
+    uint8_t e = HIL_FLASH_BYTE(lay), w = (uint8_t)((e >> 6) + 1u), i = w;
+    uint8_t *f = d + (e & 0x3Fu);
+    uint32_t v = 0;
+    ++lay;
+    while (i-- > 0u) v = (v << 8) | p[i];
+    p += w;
+    if (w == 1u) {
+      *f = (uint8_t)v;
+    } else if (w == 2u) {
+      *(uint16_t *)(void *)f = (uint16_t)v;
+    } else {
+      *(uint32_t *)(void *)f = v;
+    }
+  }
+  return p;
+}
+
+#define BOOT_F(m) HIL_F(hil_boot_t, fw_major, m)
+static const uint8_t boot_layout[] HIL_FLASH = {
+    BOOT_F(fw_major), BOOT_F(fw_minor), BOOT_F(fw_patch), BOOT_F(protocol_version),
+    BOOT_F(reset_cause), BOOT_F(board), BOOT_F(flags), BOOT_F(stale_timeout_ms),
+    BOOT_F(uptime_ms)};
+HIL_LAYOUT_FITS(boot_layout_fits, hil_boot_t, fw_major, uptime_ms);
+
+#define STATUS_F(m) HIL_F(hil_status_t, uptime_ms, m)
+static const uint8_t status_layout[] HIL_FLASH = {
+    STATUS_F(uptime_ms),      STATUS_F(steps),         STATUS_F(last_tick),
+    STATUS_F(rx_frames),      STATUS_F(tx_frames),     STATUS_F(crc_errors),
+    STATUS_F(framing_errors), STATUS_F(version_errors), STATUS_F(type_errors),
+    STATUS_F(length_errors),  STATUS_F(overruns),      STATUS_F(stale_stops),
+    STATUS_F(last_error),     STATUS_F(step),          STATUS_F(flags)};
+HIL_LAYOUT_FITS(status_layout_fits, hil_status_t, uptime_ms, flags);
+
+#define ERROR_F(m) HIL_F(hil_error_t, code, m)
+static const uint8_t error_layout[] HIL_FLASH = {ERROR_F(code), ERROR_F(detail),
+                                                  ERROR_F(tick)};
+HIL_LAYOUT_FITS(error_layout_fits, hil_error_t, code, tick);
+
+#define SCALAR_F(m) HIL_F(wf_params_t, target_az_ddeg, m)
+static const uint8_t scalars_layout[] HIL_FLASH = {
+    SCALAR_F(target_az_ddeg),   SCALAR_F(wall_side),         SCALAR_F(echo_us_per_cm),
+    SCALAR_F(safe_D_mm),        SCALAR_F(d_mm),              SCALAR_F(kp1_q16),
+    SCALAR_F(kd1_q16),          SCALAR_F(kp2_q16),           SCALAR_F(kd2_q16),
+    SCALAR_F(step1_v1_mrad_s),  SCALAR_F(step2_v1_mrad_s),   SCALAR_F(step2_v2_mrad_s),
+    SCALAR_F(step3_v1_mrad_s),  SCALAR_F(v2_limit_mrad_s),   SCALAR_F(leave_window_ddeg),
+    SCALAR_F(wheel_radius_um),  SCALAR_F(half_track_um)};
+HIL_LAYOUT_FITS(scalars_layout_fits, wf_params_t, target_az_ddeg, half_track_um);
+
+#define EXT_F(m) HIL_F(wf_params_t, gate_mm, m)
+static const uint8_t ext_layout[] HIL_FLASH = {
+    EXT_F(gate_mm),        EXT_F(align_fallback_ddeg), EXT_F(blind_v2_mrad_s),
+    EXT_F(front_guard_mm), EXT_F(max_hits),            EXT_F(goal),
+    EXT_F(target_x_mm),    EXT_F(target_y_mm),         EXT_F(tolerance_mm),
+    EXT_F(half_tick_q10),  EXT_F(turn_v2_mrad_s),      EXT_F(scan_ddeg),
+    EXT_F(blind_arc_mm),   EXT_F(guard_turn_ddeg),     EXT_F(lost_leave),
+    EXT_F(loop_leave),     EXT_F(side_guard_mm),       EXT_F(leave_spin)};
+HIL_LAYOUT_FITS(ext_layout_fits, wf_params_t, gate_mm, leave_spin);
+
 /* ---------------------------------------------------------------- encoder */
 /* COBS output of one byte: code_at is the pending block's code byte slot,
  * w the next free output byte (raw frames are < 254 bytes: a block never
@@ -168,43 +276,17 @@ uint8_t hil_pack_command(const hil_command_t *c, uint8_t *body) {
 }
 
 uint8_t hil_pack_boot(const hil_boot_t *b, uint8_t *body) {
-  uint8_t *p = body;
   if (b == NULL || body == NULL) {
     return 0;
   }
-  p = put_u8(p, b->fw_major);
-  p = put_u8(p, b->fw_minor);
-  p = put_u8(p, b->fw_patch);
-  p = put_u8(p, b->protocol_version);
-  p = put_u8(p, b->reset_cause);
-  p = put_u8(p, b->board);
-  p = put_u8(p, b->flags);
-  p = put_u16(p, b->stale_timeout_ms);
-  p = put_u32(p, b->uptime_ms);
-  return (uint8_t)(p - body);
+  return (uint8_t)(put_fields(body, b, boot_layout, sizeof boot_layout) - body);
 }
 
 uint8_t hil_pack_status(const hil_status_t *s, uint8_t *body) {
-  uint8_t *p = body;
   if (s == NULL || body == NULL) {
     return 0;
   }
-  p = put_u32(p, s->uptime_ms);
-  p = put_u32(p, s->steps);
-  p = put_u32(p, s->last_tick);
-  p = put_u32(p, s->rx_frames);
-  p = put_u32(p, s->tx_frames);
-  p = put_u16(p, s->crc_errors);
-  p = put_u16(p, s->framing_errors);
-  p = put_u16(p, s->version_errors);
-  p = put_u16(p, s->type_errors);
-  p = put_u16(p, s->length_errors);
-  p = put_u16(p, s->overruns);
-  p = put_u16(p, s->stale_stops);
-  p = put_u8(p, s->last_error);
-  p = put_u8(p, s->step);
-  p = put_u8(p, s->flags);
-  return (uint8_t)(p - body);
+  return (uint8_t)(put_fields(body, s, status_layout, sizeof status_layout) - body);
 }
 
 static uint8_t *put_curve(uint8_t *p, const wf_curve_t *c) {
@@ -229,23 +311,8 @@ uint8_t hil_pack_params(const wf_params_t *prm, const hil_link_params_t *link,
       if (prm == NULL) {
         return 0;
       }
-      p = put_u16(p, prm->target_az_ddeg);
-      p = put_u8(p, prm->wall_side);
-      p = put_u16(p, prm->echo_us_per_cm);
-      p = put_u16(p, prm->safe_D_mm);
-      p = put_u16(p, prm->d_mm);
-      p = put_i32(p, prm->kp1_q16);
-      p = put_i32(p, prm->kd1_q16);
-      p = put_i32(p, prm->kp2_q16);
-      p = put_i32(p, prm->kd2_q16);
-      p = put_i16(p, prm->step1_v1_mrad_s);
-      p = put_i16(p, prm->step2_v1_mrad_s);
-      p = put_i16(p, prm->step2_v2_mrad_s);
-      p = put_i16(p, prm->step3_v1_mrad_s);
-      p = put_i16(p, prm->v2_limit_mrad_s);
-      p = put_u16(p, prm->leave_window_ddeg);
-      p = put_u16(p, prm->wheel_radius_um);
-      p = put_u16(p, prm->half_track_um);
+      p = put_fields(p, HIL_CAT(prm, wf_params_t, target_az_ddeg), scalars_layout,
+                     sizeof scalars_layout);
       break;
     case HIL_PARAMS_LEFT:
     case HIL_PARAMS_RIGHT: {
@@ -264,24 +331,7 @@ uint8_t hil_pack_params(const wf_params_t *prm, const hil_link_params_t *link,
       if (prm == NULL) {
         return 0;
       }
-      p = put_u16(p, prm->gate_mm);
-      p = put_u16(p, prm->align_fallback_ddeg);
-      p = put_u16(p, prm->blind_v2_mrad_s);
-      p = put_u16(p, prm->front_guard_mm);
-      p = put_u8(p, prm->max_hits);
-      p = put_u8(p, prm->goal);
-      p = put_i16(p, prm->target_x_mm);
-      p = put_i16(p, prm->target_y_mm);
-      p = put_u16(p, prm->tolerance_mm);
-      p = put_u16(p, prm->half_tick_q10);
-      p = put_i16(p, prm->turn_v2_mrad_s);
-      p = put_u16(p, prm->scan_ddeg);
-      p = put_u16(p, prm->blind_arc_mm);
-      p = put_u16(p, prm->guard_turn_ddeg);
-      p = put_u8(p, prm->lost_leave);
-      p = put_u8(p, prm->loop_leave);
-      p = put_u16(p, prm->side_guard_mm);
-      p = put_u8(p, prm->leave_spin);
+      p = put_fields(p, HIL_CAT(prm, wf_params_t, gate_mm), ext_layout, sizeof ext_layout);
       break;
     case HIL_PARAMS_LINK:
       if (link == NULL) {
@@ -310,14 +360,10 @@ uint8_t hil_pack_ack(const hil_ack_t *a, uint8_t *body) {
 }
 
 uint8_t hil_pack_error(const hil_error_t *e, uint8_t *body) {
-  uint8_t *p = body;
   if (e == NULL || body == NULL) {
     return 0;
   }
-  p = put_u8(p, e->code);
-  p = put_u8(p, e->detail);
-  p = put_u32(p, e->tick);
-  return (uint8_t)(p - body);
+  return (uint8_t)(put_fields(body, e, error_layout, sizeof error_layout) - body);
 }
 
 /* ---------------------------------------------------------------- encode */
@@ -483,7 +529,6 @@ int hil_unpack_command(const hil_frame_t *f, hil_command_t *c) {
 }
 
 int hil_unpack_boot(const hil_frame_t *f, hil_boot_t *b) {
-  const uint8_t *p;
   int rc = check_frame(f, HIL_T_BOOT);
   if (rc != HIL_OK) {
     return rc;
@@ -491,21 +536,11 @@ int hil_unpack_boot(const hil_frame_t *f, hil_boot_t *b) {
   if (b == NULL) {
     return HIL_E_VALUE;
   }
-  p = f->body;
-  b->fw_major = p[0];
-  b->fw_minor = p[1];
-  b->fw_patch = p[2];
-  b->protocol_version = p[3];
-  b->reset_cause = p[4];
-  b->board = p[5];
-  b->flags = p[6];
-  b->stale_timeout_ms = get_u16(p + 7);
-  b->uptime_ms = get_u32(p + 9);
+  get_fields(f->body, b, boot_layout, sizeof boot_layout);
   return HIL_OK;
 }
 
 int hil_unpack_status(const hil_frame_t *f, hil_status_t *s) {
-  const uint8_t *p;
   int rc = check_frame(f, HIL_T_STATUS);
   if (rc != HIL_OK) {
     return rc;
@@ -513,48 +548,13 @@ int hil_unpack_status(const hil_frame_t *f, hil_status_t *s) {
   if (s == NULL) {
     return HIL_E_VALUE;
   }
-  p = f->body;
-  s->uptime_ms = get_u32(p);
-  s->steps = get_u32(p + 4);
-  s->last_tick = get_u32(p + 8);
-  s->rx_frames = get_u32(p + 12);
-  s->tx_frames = get_u32(p + 16);
-  s->crc_errors = get_u16(p + 20);
-  s->framing_errors = get_u16(p + 22);
-  s->version_errors = get_u16(p + 24);
-  s->type_errors = get_u16(p + 26);
-  s->length_errors = get_u16(p + 28);
-  s->overruns = get_u16(p + 30);
-  s->stale_stops = get_u16(p + 32);
-  s->last_error = p[34];
-  s->step = p[35];
-  s->flags = p[36];
+  get_fields(f->body, s, status_layout, sizeof status_layout);
   return HIL_OK;
 }
 
-/* The PARAMS parts, one body layout each (p = the body after the part
- * byte; check_frame has checked its length). Static with one caller each,
- * so avr-gcc inlines them: the split costs no flash. */
-static void unpack_scalars(const uint8_t *p, wf_params_t *prm) {
-  prm->target_az_ddeg = get_u16(p);
-  prm->wall_side = p[2];
-  prm->echo_us_per_cm = get_u16(p + 3);
-  prm->safe_D_mm = get_u16(p + 5);
-  prm->d_mm = get_u16(p + 7);
-  prm->kp1_q16 = get_i32(p + 9);
-  prm->kd1_q16 = get_i32(p + 13);
-  prm->kp2_q16 = get_i32(p + 17);
-  prm->kd2_q16 = get_i32(p + 21);
-  prm->step1_v1_mrad_s = get_i16(p + 25);
-  prm->step2_v1_mrad_s = get_i16(p + 27);
-  prm->step2_v2_mrad_s = get_i16(p + 29);
-  prm->step3_v1_mrad_s = get_i16(p + 31);
-  prm->v2_limit_mrad_s = get_i16(p + 33);
-  prm->leave_window_ddeg = get_u16(p + 35);
-  prm->wheel_radius_um = get_u16(p + 37);
-  prm->half_track_um = get_u16(p + 39);
-}
-
+/* The PARAMS parts with their own body layout (p = the body after the
+ * part byte; check_frame has checked its length); SCALARS and EXT are
+ * layouts. Static with one caller each, so avr-gcc inlines them. */
 static void unpack_curve(const uint8_t *p, wf_curve_t *c) {
   uint8_t i, n = p[0];
   c->n = n;
@@ -569,27 +569,6 @@ static void unpack_curve(const uint8_t *p, wf_curve_t *c) {
       c->pulse_us[i] = 0;
     }
   }
-}
-
-static void unpack_ext(const uint8_t *p, wf_params_t *prm) {
-  prm->gate_mm = get_u16(p);
-  prm->align_fallback_ddeg = get_u16(p + 2);
-  prm->blind_v2_mrad_s = get_u16(p + 4);
-  prm->front_guard_mm = get_u16(p + 6);
-  prm->max_hits = p[8];
-  prm->goal = p[9];
-  prm->target_x_mm = get_i16(p + 10);
-  prm->target_y_mm = get_i16(p + 12);
-  prm->tolerance_mm = get_u16(p + 14);
-  prm->half_tick_q10 = get_u16(p + 16);
-  prm->turn_v2_mrad_s = get_i16(p + 18);
-  prm->scan_ddeg = get_u16(p + 20);
-  prm->blind_arc_mm = get_u16(p + 22);
-  prm->guard_turn_ddeg = get_u16(p + 24);
-  prm->lost_leave = p[26];
-  prm->loop_leave = p[27];
-  prm->side_guard_mm = get_u16(p + 28);
-  prm->leave_spin = p[30];
 }
 
 static int unpack_link(const uint8_t *p, hil_link_params_t *link) {
@@ -629,7 +608,8 @@ int hil_unpack_params(const hil_frame_t *f, wf_params_t *prm,
   }
   switch (which) {
     case HIL_PARAMS_SCALARS:
-      unpack_scalars(p, prm);
+      get_fields(p, HIL_AT(prm, wf_params_t, target_az_ddeg), scalars_layout,
+                 sizeof scalars_layout);
       return HIL_OK;
     case HIL_PARAMS_LEFT:
       unpack_curve(p, &prm->left);
@@ -638,7 +618,7 @@ int hil_unpack_params(const hil_frame_t *f, wf_params_t *prm,
       unpack_curve(p, &prm->right);
       return HIL_OK;
     case HIL_PARAMS_EXT:
-      unpack_ext(p, prm);
+      get_fields(p, HIL_AT(prm, wf_params_t, gate_mm), ext_layout, sizeof ext_layout);
       return HIL_OK;
     default:
       return HIL_E_VALUE; /* not reached: body_len_ok rejects it */
@@ -668,9 +648,7 @@ int hil_unpack_error(const hil_frame_t *f, hil_error_t *e) {
   if (e == NULL) {
     return HIL_E_VALUE;
   }
-  e->code = f->body[0];
-  e->detail = f->body[1];
-  e->tick = get_u32(f->body + 2);
+  get_fields(f->body, e, error_layout, sizeof error_layout);
   return HIL_OK;
 }
 

@@ -2,6 +2,11 @@ echorig_add_gtest(test_hil_protocol
   SOURCES test_protocol.cpp
   LIBS echorig::hil_protocol
   LABELS unit)
+# The layout tables against the documented field-by-field body layouts.
+echorig_add_gtest(test_hil_protocol_layout
+  SOURCES test_layout.cpp
+  LIBS echorig::hil_protocol
+  LABELS unit)
 echorig_add_gtest(test_hil_protocol_fuzz
   SOURCES test_fuzz.cpp
   LIBS echorig::hil_protocol
