@@ -1,11 +1,14 @@
 /* echorig control core: the paper's Steps 1-4 (Wu et al. 2017, section 4).
  *
- * Portable C99, integer only, no heap, no libc beyond <stdint.h>; compiled
- * unchanged for the host and for the ATmega162 (avr-gcc, where int is 16
- * bits: every intermediate that can exceed 16 bits is int32_t). The
+ * Portable C99, integer only, no heap, no libc beyond <stdint.h> and
+ * <stddef.h>; compiled unchanged for the host and for the ATmega162
+ * (avr-gcc, where int is 16 bits: every intermediate that can exceed 16
+ * bits is int32_t). The
  * behaviour the paper leaves open is documented in wallfollow.h and
  * docs/paper-reproduction.md. */
 #include "echorig/control/wallfollow.h"
+
+#include <stddef.h> /* offsetof (freestanding) */
 
 /* Internal flag bits of wf_state_t.flags. */
 #define WF_F_PREV_AZ 0x01u  /* prev_az_ddeg holds a valid reading */
@@ -434,48 +437,105 @@ static int wf_curve_check(const wf_curve_t *c) {
   return 1;
 }
 
-static int wf_speed_ok(int16_t v, int16_t lo) { return v >= lo && v <= 10000; }
+/* The range checks as one table per group, in the order they are made
+ * (the first failing field names the error): 4 bytes a field, its offset,
+ * then its type (WF_CK_*), the lower bound's code (WF_LO_*) and the error
+ * code in one byte, then the upper bound (a gain's / 256; a gain's lower
+ * bound is 0). One loop reads
+ * them, in place of a compare chain per field (flash is what the ATmega162
+ * lacks). */
+enum { WF_CK_U8 = 0, WF_CK_U16 = 1, WF_CK_S16 = 2, WF_CK_S32 = 3 };
+enum { WF_LO_0 = 0, WF_LO_1 = 1, WF_LO_1000 = 2, WF_LO_NEG = 3 /* -upper */ };
+#define WF_CK(field, type, lo, hi, err)                                          \
+  (uint8_t)offsetof(wf_params_t, field), (uint8_t)((type) | (lo) << 2 | (err) << 4), \
+      (uint8_t)((hi) & 0xFFu), (uint8_t)((hi) >> 8)
+#define WF_GAIN_CK(field) WF_CK(field, WF_CK_S32, WF_LO_0, WF_GAIN_MAX_Q16 / 256, WF_EPARAM_GAIN)
+#define WF_SPEED_CK(field, lo) WF_CK(field, WF_CK_S16, lo, 10000, WF_EPARAM_SPEED)
+#if WF_GAIN_MAX_Q16 % 256 != 0 || WF_GAIN_MAX_Q16 / 256 > 0xFFFF
+#error "wf_checks store the gains' bound / 256"
+#endif
 
-static int wf_extra_check(const wf_params_t *p) {
-  if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u ||
-      p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u)
-    return WF_EPARAM_DISTANCE;
-  if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
-  if (p->goal > WF_GOAL_LINE || (p->goal != WF_GOAL_AREA && !WF_POINT_GOAL))
-    return WF_EPARAM_GOAL;
-  if (!wf_speed_ok(p->turn_v2_mrad_s, 1)) return WF_EPARAM_SPEED;
-  if (p->goal == WF_GOAL_AREA) return WF_OK;
-  if (p->goal == WF_GOAL_LINE) return p->half_tick_q10 < 1u ? WF_EPARAM_GEOMETRY : WF_OK;
-  if (p->tolerance_mm < 1u || p->tolerance_mm > 2000u) return WF_EPARAM_GOAL;
-  if (p->target_x_mm < -WF_POINT_MAX_MM || p->target_x_mm > WF_POINT_MAX_MM ||
-      p->target_y_mm < -WF_POINT_MAX_MM || p->target_y_mm > WF_POINT_MAX_MM)
-    return WF_EPARAM_GOAL;
-  if (p->half_tick_q10 < 1u) return WF_EPARAM_GEOMETRY;
+/* Before the servo curves. */
+static const uint8_t wf_checks_a[] WF_FLASH = {
+    WF_CK(wall_side, WF_CK_U8, WF_LO_0, WF_SIDE_LEFT, WF_EPARAM_SIDE),
+    WF_CK(target_az_ddeg, WF_CK_U16, WF_LO_0, 3599, WF_EPARAM_AZIMUTH),
+    WF_CK(leave_window_ddeg, WF_CK_U16, WF_LO_0, 450, WF_EPARAM_AZIMUTH),
+    WF_CK(scan_ddeg, WF_CK_U16, WF_LO_0, 900, WF_EPARAM_AZIMUTH),
+    WF_CK(guard_turn_ddeg, WF_CK_U16, WF_LO_0, 1800, WF_EPARAM_AZIMUTH),
+    WF_CK(echo_us_per_cm, WF_CK_U16, WF_LO_1, 1000, WF_EPARAM_DISTANCE),
+    WF_CK(safe_D_mm, WF_CK_U16, WF_LO_1, 4000, WF_EPARAM_DISTANCE),
+    WF_CK(d_mm, WF_CK_U16, WF_LO_1, 2000, WF_EPARAM_DISTANCE),
+    WF_GAIN_CK(kp1_q16),
+    WF_GAIN_CK(kd1_q16),
+    WF_GAIN_CK(kp2_q16),
+    WF_GAIN_CK(kd2_q16),
+    WF_SPEED_CK(step1_v1_mrad_s, WF_LO_1),
+    WF_SPEED_CK(step2_v1_mrad_s, WF_LO_0),
+    WF_SPEED_CK(step2_v2_mrad_s, WF_LO_1),
+    WF_SPEED_CK(step3_v1_mrad_s, WF_LO_1),
+    WF_SPEED_CK(v2_limit_mrad_s, WF_LO_1),
+    WF_CK(wheel_radius_um, WF_CK_U16, WF_LO_1000, 0xFFFF, WF_EPARAM_GEOMETRY),
+    WF_CK(half_track_um, WF_CK_U16, WF_LO_1000, 0xFFFF, WF_EPARAM_GEOMETRY)};
+
+/* After the curves: the options beyond the paper and the goal. */
+static const uint8_t wf_checks_b[] WF_FLASH = {
+    WF_CK(gate_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
+    WF_CK(align_fallback_ddeg, WF_CK_U16, WF_LO_0, 1800, WF_EPARAM_DISTANCE),
+    WF_CK(front_guard_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
+    WF_CK(blind_arc_mm, WF_CK_U16, WF_LO_0, 1000, WF_EPARAM_DISTANCE),
+    WF_CK(side_guard_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
+    WF_CK(blind_v2_mrad_s, WF_CK_U16, WF_LO_0, 10000, WF_EPARAM_SPEED),
+    WF_CK(goal, WF_CK_U8, WF_LO_0, WF_POINT_GOAL ? WF_GOAL_LINE : WF_GOAL_AREA, WF_EPARAM_GOAL),
+    WF_SPEED_CK(turn_v2_mrad_s, WF_LO_1)};
+
+/* The pose goals': the point goal checks all four, the line goal the last. */
+#define WF_LINE_CHECKS 1u
+static const uint8_t wf_checks_pose[] WF_FLASH = {
+    WF_CK(tolerance_mm, WF_CK_U16, WF_LO_1, 2000, WF_EPARAM_GOAL),
+    WF_CK(target_x_mm, WF_CK_S16, WF_LO_NEG, WF_POINT_MAX_MM, WF_EPARAM_GOAL),
+    WF_CK(target_y_mm, WF_CK_S16, WF_LO_NEG, WF_POINT_MAX_MM, WF_EPARAM_GOAL),
+    WF_CK(half_tick_q10, WF_CK_U16, WF_LO_1, 0xFFFF, WF_EPARAM_GEOMETRY)};
+
+/* The first field of the table t (n bytes) outside its range: its error
+ * code, else WF_OK. 16-bit fields compare in 16 bits, a signed one with
+ * its sign bit flipped (the order of int16 as uint16); the gains (32 bits,
+ * lower bound 0) in 32. */
+static int wf_check_fields(const wf_params_t *p, const uint8_t *t, uint8_t n) {
+  const uint8_t *base = (const uint8_t *)p;
+  for (; n >= 4u; n = (uint8_t)(n - 4u), t += 4) {
+    const uint8_t *f = base + WF_FLASH_BYTE(t);
+    uint8_t info = WF_FLASH_BYTE(t + 1), type = info & 3u, lo_code = (info >> 2) & 3u;
+    uint16_t hi = (uint16_t)(WF_FLASH_BYTE(t + 2) | (uint16_t)WF_FLASH_BYTE(t + 3) << 8), lo, v;
+    if (type == WF_CK_S32) {
+      int32_t g = *(const int32_t *)(const void *)f;
+      if (g < 0 || g > (int32_t)hi * 256) return info >> 4;
+      continue;
+    }
+    v = type == WF_CK_U8 ? *f : *(const uint16_t *)(const void *)f; /* an int16 as its bits */
+    lo = lo_code == WF_LO_0 ? 0u : lo_code == WF_LO_1 ? 1u : lo_code == WF_LO_1000 ? 1000u
+                                                                                : (uint16_t)(0u - hi);
+    if (type == WF_CK_S16) {
+      v ^= 0x8000u;
+      lo ^= 0x8000u;
+      hi ^= 0x8000u;
+    }
+    if (v < lo || v > hi) return info >> 4;
+  }
   return WF_OK;
 }
 
 int wf_params_check(const wf_params_t *p) {
+  int e;
   if (!p) return WF_EPARAM_GEOMETRY;
-  if (p->wall_side != WF_SIDE_RIGHT && p->wall_side != WF_SIDE_LEFT)
-    return WF_EPARAM_SIDE;
-  if (p->target_az_ddeg >= 3600u || p->leave_window_ddeg > 450u || p->scan_ddeg > 900u ||
-      p->guard_turn_ddeg > 1800u)
-    return WF_EPARAM_AZIMUTH;
-  if (p->echo_us_per_cm < 1u || p->echo_us_per_cm > 1000u) return WF_EPARAM_DISTANCE;
-  if (p->safe_D_mm < 1u || p->safe_D_mm > 4000u) return WF_EPARAM_DISTANCE;
-  if (p->d_mm < 1u || p->d_mm > 2000u) return WF_EPARAM_DISTANCE;
-  if (p->kp1_q16 < 0 || p->kp1_q16 > WF_GAIN_MAX_Q16 || p->kd1_q16 < 0 ||
-      p->kd1_q16 > WF_GAIN_MAX_Q16 || p->kp2_q16 < 0 ||
-      p->kp2_q16 > WF_GAIN_MAX_Q16 || p->kd2_q16 < 0 ||
-      p->kd2_q16 > WF_GAIN_MAX_Q16)
-    return WF_EPARAM_GAIN;
-  if (!wf_speed_ok(p->step1_v1_mrad_s, 1) || !wf_speed_ok(p->step2_v1_mrad_s, 0) ||
-      !wf_speed_ok(p->step2_v2_mrad_s, 1) || !wf_speed_ok(p->step3_v1_mrad_s, 1) ||
-      !wf_speed_ok(p->v2_limit_mrad_s, 1))
-    return WF_EPARAM_SPEED;
-  if (p->wheel_radius_um < 1000u || p->half_track_um < 1000u) return WF_EPARAM_GEOMETRY;
+  e = wf_check_fields(p, wf_checks_a, sizeof wf_checks_a);
+  if (e != WF_OK) return e;
   if (!wf_curve_check(&p->left) || !wf_curve_check(&p->right)) return WF_EPARAM_CURVE;
-  return wf_extra_check(p);
+  e = wf_check_fields(p, wf_checks_b, sizeof wf_checks_b);
+  if (e != WF_OK || p->goal == WF_GOAL_AREA) return e;
+  if (p->goal == WF_GOAL_LINE)
+    return wf_check_fields(p, wf_checks_pose + sizeof wf_checks_pose - 4u * WF_LINE_CHECKS,
+                           4u * WF_LINE_CHECKS);
+  return wf_check_fields(p, wf_checks_pose, sizeof wf_checks_pose);
 }
 
 /* ------------------------------------------------------------ outputs */

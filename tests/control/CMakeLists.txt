@@ -1,7 +1,7 @@
 # Control core unit tests (hand-made sensor sequences) and the in-process
 # closed loop (World + wf_step, no LCM).
 echorig_add_gtest(test_control_core
-  SOURCES test_wallfollow.cpp test_wallfollow_beyond.cpp
+  SOURCES test_wallfollow.cpp test_wallfollow_beyond.cpp test_params_bounds.cpp
   LIBS echorig::control
   LABELS unit)
 

@@ -103,7 +103,7 @@ std::unique_ptr<AvrCore> AvrCore::load(const std::string& elf, std::string* err)
   return c;
 }
 
-bool AvrCore::apply(const wf_params_t& p, std::string* err) {
+int AvrCore::check(const wf_params_t& p, std::string* err) {
   const uint8_t parts[] = {HIL_PARAMS_SCALARS, HIL_PARAMS_LEFT, HIL_PARAMS_RIGHT,
                            HIL_PARAMS_EXT, HIL_PARAMS_APPLY};
   for (uint8_t part : parts) {
@@ -111,15 +111,26 @@ bool AvrCore::apply(const wf_params_t& p, std::string* err) {
     const size_t n = hil_encode_params(&p, nullptr, part, wire, sizeof wire);
     if (n == 0) {
       *err = "cannot encode PARAMS part " + std::to_string(part);
-      return false;
+      return -1;
     }
     auto a = m_->exchange(wire, n, HIL_T_ACK);
-    if (!a || a->size() < 4 || (*a)[2] != HIL_OK) {
+    if (!a || a->size() < 4) {
+      *err = "PARAMS part " + std::to_string(part) + " not ACKed";
+      return -1;
+    }
+    if (part == HIL_PARAMS_APPLY && (*a)[2] == HIL_E_PARAMS_INVALID) return (*a)[3];
+    if ((*a)[2] != HIL_OK) {
       *err = "PARAMS part " + std::to_string(part) + " not ACKed OK";
-      return false;
+      return -1;
     }
   }
-  return true;
+  return WF_OK;
+}
+
+bool AvrCore::apply(const wf_params_t& p, std::string* err) {
+  const int rc = check(p, err);
+  if (rc > 0) *err = "PARAMS refused by wf_params_check: " + std::to_string(rc);
+  return rc == WF_OK;
 }
 
 std::optional<wf_output_t> AvrCore::step(const wf_input_t& in, uint64_t* cycles) {

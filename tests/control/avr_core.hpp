@@ -24,6 +24,9 @@ class AvrCore {
   ~AvrCore();
   // Sends every PARAMS part and APPLY; false (with *err) unless all ACK OK.
   bool apply(const wf_params_t& p, std::string* err);
+  // Sends every PARAMS part and APPLY: the MCU's wf_params_check result
+  // (WF_OK or the WF_EPARAM_* of its NAK), -1 (with *err) on a link failure.
+  int check(const wf_params_t& p, std::string* err);
   // One wf_step on the MCU: its output and the cycles PA0 was high (minus
   // the pulse overhead). nullopt when the MCU did not answer.
   std::optional<wf_output_t> step(const wf_input_t& in, uint64_t* cycles);

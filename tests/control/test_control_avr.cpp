@@ -7,6 +7,7 @@
 
 #include "avr_core.hpp"
 #include "closed_loop.hpp"
+#include "params_bounds.hpp"
 #include "scene_gen.hpp"
 
 namespace {
@@ -37,6 +38,19 @@ TEST(ControlAvr, GeneratedScenesBitIdentical) {
     Scenario sc = generated_scene(7, i, i % 2 ? Goal::Point : Goal::Area);
     if (i % 2) sc.sim.stop_at_target = false;
     expect_identical(sc, sc.name);
+  }
+}
+
+// wf_params_check on the MCU (its table in program memory) gives the host's
+// answer for each documented bound and one past it, in every goal mode.
+TEST(ControlAvr, ParamsBoundsAgreeWithTheHost) {
+  std::string err;
+  auto mcu = AvrCore::load(ECHORIG_WFCORE_ELF, &err);
+  ASSERT_TRUE(mcu) << err;
+  for (const ParamsBoundCase& c : params_bound_cases()) {
+    const int host = wf_params_check(&c.params);
+    ASSERT_EQ(host, c.expect) << c.what;
+    EXPECT_EQ(mcu->check(c.params, &err), host) << c.what << " " << err;
   }
 }
 

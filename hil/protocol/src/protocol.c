@@ -695,17 +695,18 @@ static void restart(hil_decoder_t *d) {
   d->discard = 0;
 }
 
+/* The counter of each rejection code HIL_E_CRC .. HIL_E_LENGTH (1..5);
+ * any other code counts as framing. */
+static const uint8_t reject_counter[] HIL_FLASH = {
+    offsetof(hil_decoder_stats_t, crc_errors), offsetof(hil_decoder_stats_t, framing_errors),
+    offsetof(hil_decoder_stats_t, version_errors), offsetof(hil_decoder_stats_t, type_errors),
+    offsetof(hil_decoder_stats_t, length_errors)};
+
 static int reject(hil_decoder_t *d, uint8_t code) {
-  uint32_t *n; /* one 32-bit increment, not one per case */
+  uint8_t k = (uint8_t)(code - HIL_E_CRC);
+  if (k >= sizeof reject_counter) k = HIL_E_FRAMING - HIL_E_CRC;
   d->last_error = code;
-  switch (code) {
-    case HIL_E_CRC: n = &d->stats.crc_errors; break;
-    case HIL_E_VERSION: n = &d->stats.version_errors; break;
-    case HIL_E_TYPE: n = &d->stats.type_errors; break;
-    case HIL_E_LENGTH: n = &d->stats.length_errors; break;
-    default: n = &d->stats.framing_errors; break;
-  }
-  ++*n;
+  ++*(uint32_t *)(void *)((uint8_t *)&d->stats + HIL_FLASH_BYTE(reject_counter + k));
   ++d->stats.resyncs;
   return HIL_DEC_ERROR;
 }
