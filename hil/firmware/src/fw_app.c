@@ -50,7 +50,9 @@ static void send_body(fw_app_t *a, uint8_t type, const uint8_t *body, uint8_t le
 static void send_boot(fw_app_t *a) {
   uint8_t body[HIL_MAX_BODY];
   hil_boot_t b;
-  uint32_t t = fw_app_stale_timeout_us(a) / 1000UL;
+  /* fw_app_stale_timeout_us / 1000 without the division (period_ms is
+   * 10..1000, so the product in us never wraps) */
+  uint32_t t = (uint32_t)a->period_ms * a->stale_periods;
   b.fw_major = FW_VERSION_MAJOR;
   b.fw_minor = FW_VERSION_MINOR;
   b.fw_patch = FW_VERSION_PATCH;

@@ -33,6 +33,7 @@ uint16_t hil_crc16(uint16_t crc, const uint8_t *data, size_t n) {
 }
 
 /* ---------------------------------------------------------------- LE I/O */
+/* The few fields outside a layout (curves, LINK, the decoder's CRC). */
 static uint8_t *put_u8(uint8_t *p, uint8_t v) {
   *p = v;
   return p + 1;
@@ -45,16 +46,6 @@ static uint8_t *put_u16(uint8_t *p, uint16_t v) {
 static uint8_t *put_i16(uint8_t *p, int16_t v) {
   return put_u16(p, (uint16_t)v);
 }
-static uint8_t *put_u32(uint8_t *p, uint32_t v) {
-  p[0] = (uint8_t)(v & 0xFFu);
-  p[1] = (uint8_t)((v >> 8) & 0xFFu);
-  p[2] = (uint8_t)((v >> 16) & 0xFFu);
-  p[3] = (uint8_t)((v >> 24) & 0xFFu);
-  return p + 4;
-}
-static uint8_t *put_i32(uint8_t *p, int32_t v) {
-  return put_u32(p, (uint32_t)v);
-}
 
 static uint16_t get_u16(const uint8_t *p) {
   return (uint16_t)((unsigned)p[0] | ((unsigned)p[1] << 8));
@@ -66,17 +57,6 @@ static int16_t get_i16(const uint8_t *p) {
     return (int16_t)(-(int16_t)((uint16_t)(~u) & 0x7FFFu) - 1);
   }
   return (int16_t)u;
-}
-static uint32_t get_u32(const uint8_t *p) {
-  return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) |
-         ((uint32_t)p[3] << 24);
-}
-static int32_t get_i32(const uint8_t *p) {
-  uint32_t u = get_u32(p);
-  if (u & 0x80000000ul) {
-    return (int32_t)(-(int32_t)((~u) & 0x7FFFFFFFul) - 1);
-  }
-  return (int32_t)u;
 }
 
 /* ---------------------------------------------------------------- layouts */
@@ -107,18 +87,31 @@ static int32_t get_i32(const uint8_t *p) {
 #define HIL_LAYOUT_FITS(name, type, first, last) \
   typedef char name[offsetof(type, last) - offsetof(type, first) < 64u ? 1 : -1]
 
+/* The byte order of the wire is the AVR's: there a field's bytes in memory
+ * are its wire bytes, copied as they are (smallest and fastest); any other
+ * target converts through the field's value, whatever its byte order. */
+#if defined(__AVR__)
+#define HIL_LE_MEMORY 1
+#else
+#define HIL_LE_MEMORY 0
+#endif
+
 /* Pack n fields of the struct at src (from its first wire field). */
 static uint8_t *put_fields(uint8_t *p, const void *src, const uint8_t *lay, uint8_t n) {
   const uint8_t *s = (const uint8_t *)src;
   while (n-- > 0u) {
     uint8_t e = HIL_FLASH_BYTE(lay), w = (uint8_t)((e >> 6) + 1u), i;
     const uint8_t *f = s + (e & 0x3Fu);
-    uint32_t v = w == 1u ? *f : w == 2u ? *(const uint16_t *)(const void *)f
-                                        : *(const uint32_t *)(const void *)f;
     ++lay;
-    for (i = 0; i < w; ++i) {
-      *p++ = (uint8_t)v;
-      v >>= 8;
+    if (HIL_LE_MEMORY) {
+      for (i = 0; i < w; ++i) *p++ = f[i];
+    } else {
+      uint32_t v = w == 1u ? *f : w == 2u ? *(const uint16_t *)(const void *)f
+                                          : *(const uint32_t *)(const void *)f;
+      for (i = 0; i < w; ++i) {
+        *p++ = (uint8_t)v;
+        v >>= 8;
+      }
     }
   }
   return p;
@@ -131,20 +124,38 @@ static const uint8_t *get_fields(const uint8_t *p, void *dst, const uint8_t *lay
   while (n-- > 0u) {
     uint8_t e = HIL_FLASH_BYTE(lay), w = (uint8_t)((e >> 6) + 1u), i = w;
     uint8_t *f = d + (e & 0x3Fu);
-    uint32_t v = 0;
     ++lay;
-    while (i-- > 0u) v = (v << 8) | p[i];
-    p += w;
-    if (w == 1u) {
-      *f = (uint8_t)v;
-    } else if (w == 2u) {
-      *(uint16_t *)(void *)f = (uint16_t)v;
+    if (HIL_LE_MEMORY) {
+      for (i = 0; i < w; ++i) f[i] = p[i];
     } else {
-      *(uint32_t *)(void *)f = v;
+      uint32_t v = 0;
+      while (i-- > 0u) v = (v << 8) | p[i];
+      if (w == 1u) {
+        *f = (uint8_t)v;
+      } else if (w == 2u) {
+        *(uint16_t *)(void *)f = (uint16_t)v;
+      } else {
+        *(uint32_t *)(void *)f = v;
+      }
     }
+    p += w;
   }
   return p;
 }
+
+#define SENSOR_F(m) HIL_F(wf_input_t, tick, m)
+static const uint8_t sensor_layout[] HIL_FLASH = {
+    SENSOR_F(tick),       SENSOR_F(echo_us[0]),   SENSOR_F(echo_us[1]), SENSOR_F(echo_us[2]),
+    SENSOR_F(echo_us[3]), SENSOR_F(echo_us[4]),   SENSOR_F(echo_us[5]), SENSOR_F(azimuth_ddeg),
+    SENSOR_F(left_ticks), SENSOR_F(right_ticks)};
+HIL_LAYOUT_FITS(sensor_layout_fits, wf_input_t, tick, right_ticks);
+
+#define COMMAND_F(m) HIL_F(hil_command_t, tick, m)
+static const uint8_t command_layout[] HIL_FLASH = {
+    COMMAND_F(tick),         COMMAND_F(out.left_pulse_us), COMMAND_F(out.right_pulse_us),
+    COMMAND_F(out.step),     COMMAND_F(out.events),        COMMAND_F(out.e_k_mm),
+    COMMAND_F(out.v1_mrad_s), COMMAND_F(out.v2_mrad_s),    COMMAND_F(flags)};
+HIL_LAYOUT_FITS(command_layout_fits, hil_command_t, tick, flags);
 
 #define BOOT_F(m) HIL_F(hil_boot_t, fw_major, m)
 static const uint8_t boot_layout[] HIL_FLASH = {
@@ -243,36 +254,17 @@ size_t hil_encode_frame(uint8_t type, const uint8_t *body, size_t len,
 
 /* ---------------------------------------------------------------- pack */
 uint8_t hil_pack_sensor(const wf_input_t *in, uint8_t *body) {
-  uint8_t *p = body;
-  int i;
   if (in == NULL || body == NULL) {
     return 0;
   }
-  p = put_u32(p, in->tick);
-  for (i = 0; i < WF_SONAR_COUNT; ++i) {
-    p = put_u16(p, in->echo_us[i]);
-  }
-  p = put_u16(p, in->azimuth_ddeg);
-  p = put_i32(p, in->left_ticks);
-  p = put_i32(p, in->right_ticks);
-  return (uint8_t)(p - body);
+  return (uint8_t)(put_fields(body, in, sensor_layout, sizeof sensor_layout) - body);
 }
 
 uint8_t hil_pack_command(const hil_command_t *c, uint8_t *body) {
-  uint8_t *p = body;
   if (c == NULL || body == NULL) {
     return 0;
   }
-  p = put_u32(p, c->tick);
-  p = put_u16(p, c->out.left_pulse_us);
-  p = put_u16(p, c->out.right_pulse_us);
-  p = put_u8(p, c->out.step);
-  p = put_u8(p, c->out.events);
-  p = put_i16(p, c->out.e_k_mm);
-  p = put_i16(p, c->out.v1_mrad_s);
-  p = put_i16(p, c->out.v2_mrad_s);
-  p = put_u8(p, c->flags);
-  return (uint8_t)(p - body);
+  return (uint8_t)(put_fields(body, c, command_layout, sizeof command_layout) - body);
 }
 
 uint8_t hil_pack_boot(const hil_boot_t *b, uint8_t *body) {
@@ -411,18 +403,25 @@ size_t hil_encode_hello(uint8_t *out, size_t cap) {
 }
 
 /* ---------------------------------------------------------------- lengths */
+/* Body length per type HIL_T_FIRST..HIL_T_LAST (PARAMS: per part, below). */
+static const uint8_t type_len[] HIL_FLASH = {HIL_LEN_SENSOR, HIL_LEN_COMMAND, HIL_LEN_BOOT,
+                                             HIL_LEN_STATUS, 0,               HIL_LEN_ACK,
+                                             HIL_LEN_ERROR,  HIL_LEN_HELLO};
+typedef char type_len_fits[sizeof type_len == HIL_T_LAST - HIL_T_FIRST + 1 ? 1 : -1];
+/* PARAMS body length per part SCALARS..APPLY (LEFT/RIGHT: from their n). */
+static const uint8_t part_len[] HIL_FLASH = {HIL_LEN_PARAMS_SCALARS, 0, 0, HIL_LEN_PARAMS_LINK,
+                                             HIL_LEN_PARAMS_EXT, HIL_LEN_PARAMS_APPLY};
+typedef char part_len_fits[sizeof part_len == HIL_PARAMS_APPLY + 1 ? 1 : -1];
+
 int hil_type_len_range(uint8_t type, uint8_t *min_len, uint8_t *max_len) {
-  uint8_t lo, hi;
-  switch (type) {
-    case HIL_T_SENSOR: lo = hi = HIL_LEN_SENSOR; break;
-    case HIL_T_COMMAND: lo = hi = HIL_LEN_COMMAND; break;
-    case HIL_T_BOOT: lo = hi = HIL_LEN_BOOT; break;
-    case HIL_T_STATUS: lo = hi = HIL_LEN_STATUS; break;
-    case HIL_T_PARAMS: lo = 1; hi = HIL_MAX_BODY; break;
-    case HIL_T_ACK: lo = hi = HIL_LEN_ACK; break;
-    case HIL_T_ERROR: lo = hi = HIL_LEN_ERROR; break;
-    case HIL_T_HELLO: lo = hi = HIL_LEN_HELLO; break;
-    default: return 0;
+  uint8_t lo, hi, k = (uint8_t)(type - HIL_T_FIRST);
+  if (k >= sizeof type_len) {
+    return 0;
+  }
+  lo = hi = HIL_FLASH_BYTE(type_len + k);
+  if (type == HIL_T_PARAMS) {
+    lo = 1;
+    hi = HIL_MAX_BODY;
   }
   if (min_len) {
     *min_len = lo;
@@ -435,7 +434,7 @@ int hil_type_len_range(uint8_t type, uint8_t *min_len, uint8_t *max_len) {
 
 /* Exact body length check (PARAMS: from its part byte and curve n). */
 static int body_len_ok(uint8_t type, const uint8_t *body, uint8_t len) {
-  uint8_t lo, hi;
+  uint8_t lo, hi, part;
   if (!hil_type_len_range(type, &lo, &hi)) {
     return 0;
   }
@@ -445,17 +444,11 @@ static int body_len_ok(uint8_t type, const uint8_t *body, uint8_t len) {
   if (type != HIL_T_PARAMS) {
     return 1;
   }
-  switch (body[0]) {
-    case HIL_PARAMS_SCALARS: return len == HIL_LEN_PARAMS_SCALARS;
-    case HIL_PARAMS_LEFT:
-    case HIL_PARAMS_RIGHT:
-      return len >= 2 && body[1] <= WF_CURVE_MAX &&
-             len == HIL_LEN_PARAMS_CURVE(body[1]);
-    case HIL_PARAMS_LINK: return len == HIL_LEN_PARAMS_LINK;
-    case HIL_PARAMS_EXT: return len == HIL_LEN_PARAMS_EXT;
-    case HIL_PARAMS_APPLY: return len == HIL_LEN_PARAMS_APPLY;
-    default: return 0;
+  part = body[0];
+  if (part == HIL_PARAMS_LEFT || part == HIL_PARAMS_RIGHT) {
+    return len >= 2 && body[1] <= WF_CURVE_MAX && len == HIL_LEN_PARAMS_CURVE(body[1]);
   }
+  return part < sizeof part_len && len == HIL_FLASH_BYTE(part_len + part);
 }
 
 /* ---------------------------------------------------------------- unpack */
@@ -473,27 +466,15 @@ static int check_frame(const hil_frame_t *f, uint8_t type) {
 }
 
 int hil_unpack_sensor(const hil_frame_t *f, wf_input_t *in) {
-  const uint8_t *p;
   wf_input_t v;
-  int i, rc = check_frame(f, HIL_T_SENSOR);
+  int rc = check_frame(f, HIL_T_SENSOR);
   if (rc != HIL_OK) {
     return rc;
   }
   if (in == NULL) {
     return HIL_E_VALUE;
   }
-  p = f->body;
-  v.tick = get_u32(p);
-  p += 4;
-  for (i = 0; i < WF_SONAR_COUNT; ++i) {
-    v.echo_us[i] = get_u16(p);
-    p += 2;
-  }
-  v.azimuth_ddeg = get_u16(p);
-  p += 2;
-  v.left_ticks = get_i32(p);
-  p += 4;
-  v.right_ticks = get_i32(p);
+  get_fields(f->body, &v, sensor_layout, sizeof sensor_layout);
   if (v.azimuth_ddeg > 3599u) {
     return HIL_E_VALUE;
   }
@@ -502,7 +483,6 @@ int hil_unpack_sensor(const hil_frame_t *f, wf_input_t *in) {
 }
 
 int hil_unpack_command(const hil_frame_t *f, hil_command_t *c) {
-  const uint8_t *p;
   hil_command_t v;
   int rc = check_frame(f, HIL_T_COMMAND);
   if (rc != HIL_OK) {
@@ -511,16 +491,7 @@ int hil_unpack_command(const hil_frame_t *f, hil_command_t *c) {
   if (c == NULL) {
     return HIL_E_VALUE;
   }
-  p = f->body;
-  v.tick = get_u32(p);
-  v.out.left_pulse_us = get_u16(p + 4);
-  v.out.right_pulse_us = get_u16(p + 6);
-  v.out.step = p[8];
-  v.out.events = p[9];
-  v.out.e_k_mm = get_i16(p + 10);
-  v.out.v1_mrad_s = get_i16(p + 12);
-  v.out.v2_mrad_s = get_i16(p + 14);
-  v.flags = p[16];
+  get_fields(f->body, &v, command_layout, sizeof command_layout);
   if (v.out.step > WF_STEP_LEAVE) {
     return HIL_E_VALUE;
   }

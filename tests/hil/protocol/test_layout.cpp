@@ -1,9 +1,9 @@
-// The body layouts of BOOT, STATUS, ERROR and the SCALARS and EXT parts of
-// PARAMS are tables shared by the packer and the unpacker, so a round trip
-// cannot see a field out of place. Here each body is written field by field
-// as protocol.h documents it (the oracle, independent of the tables), with
-// a different value in every byte: hil_pack_* must give exactly those
-// bytes, and hil_unpack_* must read every field back from them.
+// The body layouts of SENSOR, COMMAND, BOOT, STATUS, ERROR and the SCALARS
+// and EXT parts of PARAMS are tables shared by the packer and the unpacker,
+// so a round trip cannot see a field out of place. Here each body is
+// written field by field as protocol.h documents it (the oracle,
+// independent of the tables), with a different value in every byte:
+// hil_pack_* must give exactly those bytes, and hil_unpack_* must read every field back from them.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -28,9 +28,12 @@ struct Le {
   }
   template <typename T>
   void put(T* field) {
-    const int width = static_cast<int>(sizeof(T));
-    const uint32_t v = take(width);
-    for (int i = 0; i < width; ++i) b.push_back(static_cast<uint8_t>(v >> (8 * i)));
+    put_value(field, take(static_cast<int>(sizeof(T))));
+  }
+  // A field that unpack checks: a value in its range (no byte taken).
+  template <typename T>
+  void put_value(T* field, uint32_t v) {
+    for (size_t i = 0; i < sizeof(T); ++i) b.push_back(static_cast<uint8_t>(v >> (8 * i)));
     std::memcpy(field, &v, sizeof(T));  // little-endian host: the low bytes
   }
 };
@@ -53,6 +56,58 @@ TEST(HilLayout, HostIsLittleEndianAsTheOracleAssumes) {
   uint8_t low;
   std::memcpy(&low, &one, 1);
   ASSERT_EQ(low, 1);
+}
+
+TEST(HilLayout, SensorBytesAreTheDocumentedFields) {
+  wf_input_t in, back;
+  std::memset(&in, 0, sizeof in);
+  Le w;
+  w.put(&in.tick);
+  for (uint16_t& e : in.echo_us) w.put(&e);
+  w.put_value(&in.azimuth_ddeg, 3599u);
+  w.put(&in.left_ticks);
+  w.put(&in.right_ticks);
+  ASSERT_EQ(w.b.size(), HIL_LEN_SENSOR);
+  uint8_t body[HIL_MAX_BODY];
+  EXPECT_EQ(packed(hil_pack_sensor(&in, body), body), w.b);
+  std::memset(&back, 0xA5, sizeof back);
+  hil_frame_t f = frame_of(HIL_T_SENSOR, w.b);
+  ASSERT_EQ(hil_unpack_sensor(&f, &back), HIL_OK);
+  EXPECT_EQ(back.tick, in.tick);
+  for (int i = 0; i < WF_SONAR_COUNT; ++i) EXPECT_EQ(back.echo_us[i], in.echo_us[i]) << i;
+  EXPECT_EQ(back.azimuth_ddeg, in.azimuth_ddeg);
+  EXPECT_EQ(back.left_ticks, in.left_ticks);
+  EXPECT_EQ(back.right_ticks, in.right_ticks);
+}
+
+TEST(HilLayout, CommandBytesAreTheDocumentedFields) {
+  hil_command_t c, back;
+  std::memset(&c, 0, sizeof c);
+  Le w;
+  w.put(&c.tick);
+  w.put(&c.out.left_pulse_us);
+  w.put(&c.out.right_pulse_us);
+  w.put_value(&c.out.step, WF_STEP_LEAVE);
+  w.put(&c.out.events);
+  w.put(&c.out.e_k_mm);
+  w.put(&c.out.v1_mrad_s);
+  w.put(&c.out.v2_mrad_s);
+  w.put(&c.flags);
+  ASSERT_EQ(w.b.size(), HIL_LEN_COMMAND);
+  uint8_t body[HIL_MAX_BODY];
+  EXPECT_EQ(packed(hil_pack_command(&c, body), body), w.b);
+  std::memset(&back, 0xA5, sizeof back);
+  hil_frame_t f = frame_of(HIL_T_COMMAND, w.b);
+  ASSERT_EQ(hil_unpack_command(&f, &back), HIL_OK);
+  EXPECT_EQ(back.tick, c.tick);
+  EXPECT_EQ(back.out.left_pulse_us, c.out.left_pulse_us);
+  EXPECT_EQ(back.out.right_pulse_us, c.out.right_pulse_us);
+  EXPECT_EQ(back.out.step, c.out.step);
+  EXPECT_EQ(back.out.events, c.out.events);
+  EXPECT_EQ(back.out.e_k_mm, c.out.e_k_mm);
+  EXPECT_EQ(back.out.v1_mrad_s, c.out.v1_mrad_s);
+  EXPECT_EQ(back.out.v2_mrad_s, c.out.v2_mrad_s);
+  EXPECT_EQ(back.flags, c.flags);
 }
 
 TEST(HilLayout, BootBytesAreTheDocumentedFields) {
