@@ -3,7 +3,8 @@
 // so a round trip cannot see a field out of place. Here each body is
 // written field by field as protocol.h documents it (the oracle,
 // independent of the tables), with a different value in every byte:
-// hil_pack_* must give exactly those bytes, and hil_unpack_* must read every field back from them.
+// hil_pack_* must give exactly those bytes, and hil_unpack_* must read
+// every field back from them.
 #include <gtest/gtest.h>
 
 #include <cstdint>
