@@ -33,7 +33,9 @@ uint16_t hil_crc16(uint16_t crc, const uint8_t *data, size_t n) {
 }
 
 /* ---------------------------------------------------------------- LE I/O */
-/* The few fields outside a layout (curves, LINK, the decoder's CRC). */
+/* The fields outside a layout: SENSOR and COMMAND (the critical path: a
+ * layout loop costs the AVR about 300 more cycles a frame each way), the
+ * curves, LINK and the decoder's CRC. */
 static uint8_t *put_u8(uint8_t *p, uint8_t v) {
   *p = v;
   return p + 1;
@@ -46,6 +48,16 @@ static uint8_t *put_u16(uint8_t *p, uint16_t v) {
 static uint8_t *put_i16(uint8_t *p, int16_t v) {
   return put_u16(p, (uint16_t)v);
 }
+static uint8_t *put_u32(uint8_t *p, uint32_t v) {
+  p[0] = (uint8_t)(v & 0xFFu);
+  p[1] = (uint8_t)((v >> 8) & 0xFFu);
+  p[2] = (uint8_t)((v >> 16) & 0xFFu);
+  p[3] = (uint8_t)((v >> 24) & 0xFFu);
+  return p + 4;
+}
+static uint8_t *put_i32(uint8_t *p, int32_t v) {
+  return put_u32(p, (uint32_t)v);
+}
 
 static uint16_t get_u16(const uint8_t *p) {
   return (uint16_t)((unsigned)p[0] | ((unsigned)p[1] << 8));
@@ -57,6 +69,17 @@ static int16_t get_i16(const uint8_t *p) {
     return (int16_t)(-(int16_t)((uint16_t)(~u) & 0x7FFFu) - 1);
   }
   return (int16_t)u;
+}
+static uint32_t get_u32(const uint8_t *p) {
+  return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) |
+         ((uint32_t)p[3] << 24);
+}
+static int32_t get_i32(const uint8_t *p) {
+  uint32_t u = get_u32(p);
+  if (u & 0x80000000ul) {
+    return (int32_t)(-(int32_t)((~u) & 0x7FFFFFFFul) - 1);
+  }
+  return (int32_t)u;
 }
 
 /* ---------------------------------------------------------------- layouts */
@@ -142,20 +165,6 @@ static const uint8_t *get_fields(const uint8_t *p, void *dst, const uint8_t *lay
   }
   return p;
 }
-
-#define SENSOR_F(m) HIL_F(wf_input_t, tick, m)
-static const uint8_t sensor_layout[] HIL_FLASH = {
-    SENSOR_F(tick),       SENSOR_F(echo_us[0]),   SENSOR_F(echo_us[1]), SENSOR_F(echo_us[2]),
-    SENSOR_F(echo_us[3]), SENSOR_F(echo_us[4]),   SENSOR_F(echo_us[5]), SENSOR_F(azimuth_ddeg),
-    SENSOR_F(left_ticks), SENSOR_F(right_ticks)};
-HIL_LAYOUT_FITS(sensor_layout_fits, wf_input_t, tick, right_ticks);
-
-#define COMMAND_F(m) HIL_F(hil_command_t, tick, m)
-static const uint8_t command_layout[] HIL_FLASH = {
-    COMMAND_F(tick),         COMMAND_F(out.left_pulse_us), COMMAND_F(out.right_pulse_us),
-    COMMAND_F(out.step),     COMMAND_F(out.events),        COMMAND_F(out.e_k_mm),
-    COMMAND_F(out.v1_mrad_s), COMMAND_F(out.v2_mrad_s),    COMMAND_F(flags)};
-HIL_LAYOUT_FITS(command_layout_fits, hil_command_t, tick, flags);
 
 #define BOOT_F(m) HIL_F(hil_boot_t, fw_major, m)
 static const uint8_t boot_layout[] HIL_FLASH = {
@@ -254,17 +263,36 @@ size_t hil_encode_frame(uint8_t type, const uint8_t *body, size_t len,
 
 /* ---------------------------------------------------------------- pack */
 uint8_t hil_pack_sensor(const wf_input_t *in, uint8_t *body) {
+  uint8_t *p = body;
+  int i;
   if (in == NULL || body == NULL) {
     return 0;
   }
-  return (uint8_t)(put_fields(body, in, sensor_layout, sizeof sensor_layout) - body);
+  p = put_u32(p, in->tick);
+  for (i = 0; i < WF_SONAR_COUNT; ++i) {
+    p = put_u16(p, in->echo_us[i]);
+  }
+  p = put_u16(p, in->azimuth_ddeg);
+  p = put_i32(p, in->left_ticks);
+  p = put_i32(p, in->right_ticks);
+  return (uint8_t)(p - body);
 }
 
 uint8_t hil_pack_command(const hil_command_t *c, uint8_t *body) {
+  uint8_t *p = body;
   if (c == NULL || body == NULL) {
     return 0;
   }
-  return (uint8_t)(put_fields(body, c, command_layout, sizeof command_layout) - body);
+  p = put_u32(p, c->tick);
+  p = put_u16(p, c->out.left_pulse_us);
+  p = put_u16(p, c->out.right_pulse_us);
+  p = put_u8(p, c->out.step);
+  p = put_u8(p, c->out.events);
+  p = put_i16(p, c->out.e_k_mm);
+  p = put_i16(p, c->out.v1_mrad_s);
+  p = put_i16(p, c->out.v2_mrad_s);
+  p = put_u8(p, c->flags);
+  return (uint8_t)(p - body);
 }
 
 uint8_t hil_pack_boot(const hil_boot_t *b, uint8_t *body) {
@@ -466,15 +494,27 @@ static int check_frame(const hil_frame_t *f, uint8_t type) {
 }
 
 int hil_unpack_sensor(const hil_frame_t *f, wf_input_t *in) {
+  const uint8_t *p;
   wf_input_t v;
-  int rc = check_frame(f, HIL_T_SENSOR);
+  int i, rc = check_frame(f, HIL_T_SENSOR);
   if (rc != HIL_OK) {
     return rc;
   }
   if (in == NULL) {
     return HIL_E_VALUE;
   }
-  get_fields(f->body, &v, sensor_layout, sizeof sensor_layout);
+  p = f->body;
+  v.tick = get_u32(p);
+  p += 4;
+  for (i = 0; i < WF_SONAR_COUNT; ++i) {
+    v.echo_us[i] = get_u16(p);
+    p += 2;
+  }
+  v.azimuth_ddeg = get_u16(p);
+  p += 2;
+  v.left_ticks = get_i32(p);
+  p += 4;
+  v.right_ticks = get_i32(p);
   if (v.azimuth_ddeg > 3599u) {
     return HIL_E_VALUE;
   }
@@ -483,6 +523,7 @@ int hil_unpack_sensor(const hil_frame_t *f, wf_input_t *in) {
 }
 
 int hil_unpack_command(const hil_frame_t *f, hil_command_t *c) {
+  const uint8_t *p;
   hil_command_t v;
   int rc = check_frame(f, HIL_T_COMMAND);
   if (rc != HIL_OK) {
@@ -491,7 +532,16 @@ int hil_unpack_command(const hil_frame_t *f, hil_command_t *c) {
   if (c == NULL) {
     return HIL_E_VALUE;
   }
-  get_fields(f->body, &v, command_layout, sizeof command_layout);
+  p = f->body;
+  v.tick = get_u32(p);
+  v.out.left_pulse_us = get_u16(p + 4);
+  v.out.right_pulse_us = get_u16(p + 6);
+  v.out.step = p[8];
+  v.out.events = p[9];
+  v.out.e_k_mm = get_i16(p + 10);
+  v.out.v1_mrad_s = get_i16(p + 12);
+  v.out.v2_mrad_s = get_i16(p + 14);
+  v.flags = p[16];
   if (v.out.step > WF_STEP_LEAVE) {
     return HIL_E_VALUE;
   }
