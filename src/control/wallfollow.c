@@ -35,8 +35,10 @@
 /* Kept out of its callers (the comment at each use says why). */
 #if defined(__GNUC__)
 #define WF_NOINLINE __attribute__((noinline))
+#define WF_INLINE __inline__ __attribute__((always_inline))
 #else
 #define WF_NOINLINE
+#define WF_INLINE
 #endif
 
 /* Constant tables live in program memory: on the ATmega162 a const table
@@ -129,15 +131,6 @@ static uint32_t wf_mul16(uint16_t a, uint16_t b) {
  * (num + den / 2) / den for num >= 0 and -((-num + den / 2) / den) below 0)
  * are done by wf_udiv on the magnitude, with den / 2 = den >> 1; the sign is
  * put back by the caller. */
-
-/* num / 8 rounded (WF_HOLD_GAIN_DEN), without a division call. */
-#if WF_HOLD_GAIN_DEN != 8
-#error "wf_round_div8 assumes WF_HOLD_GAIN_DEN == 8"
-#endif
-static int32_t wf_round_div8(int32_t num) {
-  if (num >= 0) return (int32_t)(((uint32_t)num + 4u) >> 3);
-  return -(int32_t)(((uint32_t)(-num) + 4u) >> 3);
-}
 
 /* (a * b) / 65536 rounded to nearest (halves away from zero), saturated to +-0x7FFFFFFF; pure
  * 32-bit arithmetic (16x16 partial products), identical on every target.
@@ -298,27 +291,34 @@ static uint16_t wf_sin_ddeg(uint16_t a) {
       (uint8_t)((uint8_t)a << 5));
 }
 
-/* sin(az ddeg) in Q14 for az 0..3599 (the east component of azimuth az,
- * clockwise from north; the north one is the sine of az + 90 deg): the
- * quarter wave mirrored in the 2nd and 4th quadrants, negated in the 3rd
- * and 4th. */
-static int16_t wf_sine(uint16_t az) {
+/* The east (sin az) and north (cos az) components of azimuth az
+ * (0..3599 ddeg, clockwise from north) in Q14: east in the low, north in
+ * the high half (int16 each; one value, not two pointers: nothing goes
+ * through memory). One quadrant reduction for both: in quadrant q
+ * (az = 900 q + a) the two magnitudes are sin a and sin(90 deg - a),
+ * swapped in the odd quadrants; east is negative in quadrants 2 and 3,
+ * north in 1 and 2. */
+static uint32_t wf_sincos(uint16_t az) {
   uint8_t q = 0;
-  uint16_t v;
-  while (az >= 900u) {
+  uint16_t sn, cs, t;
+  if (az >= 1800u) {
+    az = (uint16_t)(az - 1800u);
+    q = 2u;
+  }
+  if (az >= 900u) {
     az = (uint16_t)(az - 900u);
     ++q;
   }
-  if (q & 1u) az = (uint16_t)(900u - az);
-  v = wf_sin_ddeg(az);
-  return (q & 2u) ? (int16_t)-(int16_t)v : (int16_t)v;
-}
-
-/* az + 90 deg, wrapped to 0..3599 (az 0..3599): the azimuth whose sine is
- * az's cosine. */
-static uint16_t wf_quarter_on(uint16_t az) {
-  az = (uint16_t)(az + 900u);
-  return az >= 3600u ? (uint16_t)(az - 3600u) : az;
+  sn = wf_sin_ddeg(az);
+  cs = wf_sin_ddeg((uint16_t)(900u - az));
+  if (q & 1u) {
+    t = sn;
+    sn = cs;
+    cs = t;
+  }
+  if (q & 2u) sn = (uint16_t)-sn;
+  if ((uint8_t)(q + 1u) & 2u) cs = (uint16_t)-cs;
+  return (uint32_t)cs << 16 | sn;
 }
 
 /* floor(mn * 2^14 / mx) for mn <= mx <= 32768, mx >= 1 (the udiv of
@@ -759,9 +759,9 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
     s->target_x_mm = p->target_x_mm;
     s->target_y_mm = p->target_y_mm;
   } else if (WF_HAS_POSE(p)) {
-    int16_t e = wf_sine(p->target_az_ddeg), n = wf_sine(wf_quarter_on(p->target_az_ddeg));
-    s->target_x_mm = (int16_t)(((int32_t)e * WF_LINE_FAR_MM) / 16384);
-    s->target_y_mm = (int16_t)(((int32_t)n * WF_LINE_FAR_MM) / 16384);
+    uint32_t en = wf_sincos(p->target_az_ddeg);
+    s->target_x_mm = (int16_t)(((int32_t)(int16_t)(uint16_t)en * WF_LINE_FAR_MM) / 16384);
+    s->target_y_mm = (int16_t)(((int32_t)(int16_t)(uint16_t)(en >> 16) * WF_LINE_FAR_MM) / 16384);
   }
   k = wf_udiv((uint32_t)p->half_track_um << 13, p->wheel_radius_um); /* 4096 * 2b / r */
   s->k2br_q12 = k < 26000u ? (uint16_t)k : 0u; /* then the quotient < 2^16 */
@@ -821,21 +821,22 @@ static int16_t wf_q10_mm(int32_t x) {
   return x >= 0 ? (int16_t)m : (int16_t)-(int16_t)m;
 }
 
-/* acc + ds * ((h * c + 8192) >> 14) (an arithmetic shift), ds = +-ads,
- * 1 <= ads < 2^14 (neg: ds < 0), |c| <= 16384, wrapping as int32 addition
- * does on every target: on the magnitudes with 16x16-bit products; a
- * negative h c rounds as (8192 - |h c|) >> 14 = -((|h c| + 8191) >> 14).
- * A tick's travel is a few half ticks: then ads * step by additions (a
- * product costs more). */
-static int32_t wf_pose_add(int32_t acc, uint16_t ads, uint8_t neg, uint16_t h, int16_t c) {
-  uint32_t x = wf_mul16(h, (uint16_t)(c < 0 ? -c : c)) + (c < 0 ? 8191u : 8192u);
+/* acc + ds * ((h * c + 8192) >> 14) (an arithmetic shift), ds = +-ads
+ * (neg: ds < 0), 1 <= ads < 2^14, |c| <= 16384,
+ * wrapping as int32 addition does on every target: on the magnitudes with
+ * 16x16-bit products; a negative h c rounds as (8192 - |h c|) >> 14 =
+ * -((|h c| + 8191) >> 14). A tick's travel is a few half ticks: then
+ * ads * step by additions (a product costs more). */
+WF_INLINE static int32_t wf_pose_add(int32_t acc, uint16_t ads, uint8_t neg, uint16_t h, int16_t c) {
+  uint8_t cneg = c < 0;
+  uint32_t x = wf_mul16(h, (uint16_t)(cneg ? -c : c)) + (cneg ? 8191u : 8192u);
   uint16_t step = WF_BITS(x, 14);
   uint32_t d = step;
   if (ads > 3u)
     d = wf_mul16(ads, step);
   else if (ads > 1u)
     d += ads > 2u ? (uint32_t)step + step : step;
-  if ((c < 0) != neg) return (int32_t)((uint32_t)acc - d);
+  if (cneg != neg) return (int32_t)((uint32_t)acc - d);
   return (int32_t)((uint32_t)acc + d);
 }
 
@@ -851,7 +852,8 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   int16_t l = (int16_t)(uint16_t)in->left_ticks, r = (int16_t)(uint16_t)in->right_ticks;
   int16_t dl, dr, ds;
   uint16_t ads, az;
-  uint8_t neg, i;
+  uint32_t en;
+  uint8_t neg;
   if (!(s->flags2 & WF_G_ENC)) {
     s->enc_l = l;
     s->enc_r = r;
@@ -872,11 +874,9 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   /* the azimuth is valid (0..3599) and |daz / 2| <= 900: one wrap at most */
   az = (uint16_t)(in->azimuth_ddeg - (uint16_t)(daz / 2));
   if (az >= 3600u) az = (uint16_t)(az + (daz > 0 ? 3600u : (uint16_t)-3600));
-  for (i = 0; i < 2u; ++i) { /* east: sin az; north: cos az = sin(az + 90 deg) */
-    int32_t *acc = i ? &s->y_q10 : &s->x_q10;
-    *acc = wf_pose_add(*acc, ads, neg, p->half_tick_q10, wf_sine(az));
-    az = wf_quarter_on(az);
-  }
+  en = wf_sincos(az);
+  s->x_q10 = wf_pose_add(s->x_q10, ads, neg, p->half_tick_q10, (int16_t)(uint16_t)en);
+  s->y_q10 = wf_pose_add(s->y_q10, ads, neg, p->half_tick_q10, (int16_t)(uint16_t)(en >> 16));
 }
 
 /* The point goal's view of one tick, computed once by wf_step after the
@@ -923,13 +923,34 @@ static uint16_t wf_goal_bearing(const wf_goal_t *g) {
   return m->bearing;
 }
 
+/* The compass heading hold (Step 1, Step 4's drive on, the approach):
+ * v2 = -round(7 err / 8) (WF_HOLD_GAIN_NUM / WF_HOLD_GAIN_DEN, halves away
+ * from zero) (err: goal - heading, ddeg, > 0 when the goal is
+ * clockwise of the heading -> a right turn, v2 < 0), within
+ * +-step2_v2; 0 within +-deadband. |err| <= 1800: 7 err fits 16 bits. */
+#if WF_HOLD_GAIN_DEN != 8 || WF_HOLD_GAIN_NUM > 18
+#error "wf_hold_v2 assumes WF_HOLD_GAIN_DEN == 8 and 1800 WF_HOLD_GAIN_NUM < 2^15"
+#endif
+static int16_t wf_hold_v2(const wf_params_t *p, int16_t err, int16_t deadband) {
+  int16_t v = p->step2_v2_mrad_s, n, r;
+  if (err <= deadband && err >= -deadband) return 0;
+  n = (int16_t)(err * WF_HOLD_GAIN_NUM);
+  r = n >= 0 ? (int16_t)((uint16_t)(n + 4) >> 3) : (int16_t)-(int16_t)((uint16_t)(4 - n) >> 3);
+  /* -r clamped to [-v, v] in wf_clamp32's order (a negative v, set by hand
+   * after wf_init, gives -v); -v = 32768 saturates to 32767, the same
+   * after wf_drive's clamp to +-10000 */
+  if (r > v) return v == -32768 ? (int16_t)32767 : (int16_t)-v;
+  if (-r > v) return v;
+  return (int16_t)-r;
+}
+
 /* The scan of Steps 1 and 4's drive on: v2 = +-step2_v2, reversed when
- * the heading is scan_ddeg past the goal heading (err: goal - heading,
- * > 0 when the goal is clockwise of the heading); the heading hold's v2
- * (hold) while U1 or U2 hears something within the gate. */
+ * the heading is scan_ddeg past the goal heading (err as wf_hold_v2's);
+ * the heading hold's v2 (with that deadband) while U1 or U2 hears
+ * something within the gate. */
 WF_NOINLINE
 static int16_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
-                          int16_t err, int16_t hold) {
+                          int16_t err, int16_t deadband) {
   int16_t a = (int16_t)p->scan_ddeg, v = p->step2_v2_mrad_s;
   uint8_t f = s->flags2;
   /* a face close beside on the side away from the wall side: swing away
@@ -940,7 +961,7 @@ static int16_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t 
     /* something ahead within the gate: hold the heading, so that Eq. 6
      * meets it square (and Step 2 starts as the paper's does) */
     if (in->echo_us[WF_U1] < s->echo_gate_us || in->echo_us[WF_U2] < s->echo_gate_us)
-      return hold;
+      return wf_hold_v2(p, err, deadband);
     if (err >= a) f |= WF_G_SCAN_R;
     if (err <= -a) f = (uint8_t)(f & ~WF_G_SCAN_R);
   }
@@ -958,24 +979,25 @@ static int16_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t 
  * repulsion is the wall following). */
 static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                         const wf_goal_t *g, uint8_t step, wf_output_t *out) {
-  int16_t err = wf_angle_diff(wf_goal_bearing(g), in->azimuth_ddeg);
-  int32_t v2, u = p->step1_v1_mrad_s, lo = p->step2_v1_mrad_s;
+  int16_t err = wf_angle_diff(wf_goal_bearing(g), in->azimuth_ddeg), v2;
+  int32_t u = p->step1_v1_mrad_s, lo = p->step2_v1_mrad_s;
   uint32_t d2;
   if (err > WF_PF_PIVOT_DDEG || err < -WF_PF_PIVOT_DDEG) {
     wf_drive(s, p, 0, err > 0 ? -(int32_t)p->turn_v2_mrad_s : p->turn_v2_mrad_s,
              (uint8_t)(step | WF_CENTRE), out);
     return;
   }
-  v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
-                  -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
   /* within the ramp's box the squared distance decides; outside it, it is
    * beyond the ramp */
   d2 = wf_goal_within(g, WF_PF_RAMP_MM - 1) ? wf_goal_d2(g) : 0xFFFFFFFFu;
-  if (d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM) {
-    if (p->scan_ddeg) v2 = wf_scan_v2(s, p, in, err, (int16_t)v2); /* none near the point */
-  } else if (u > lo) {
-    uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)d2 >> 2));
-    u = lo + (int32_t)WF_BITS(x, 14);
+  if (d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && p->scan_ddeg) {
+    v2 = wf_scan_v2(s, p, in, err, -1); /* none near the point; no deadband */
+  } else {
+    v2 = wf_hold_v2(p, err, -1);
+    if (d2 < (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && u > lo) {
+      uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)d2 >> 2));
+      u = lo + (int32_t)WF_BITS(x, 14);
+    }
   }
   wf_drive(s, p, u, v2, (uint8_t)(step | WF_CENTRE), out);
 }
@@ -1028,12 +1050,8 @@ static int wf_line_met(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g) 
 static void wf_drive_to_target(wf_state_t *s, const wf_params_t *p,
                                const wf_input_t *in, uint8_t step, wf_output_t *out) {
   int16_t err = wf_angle_diff(p->target_az_ddeg, in->azimuth_ddeg);
-  int32_t v2 = 0;
-  /* err > 0: the target is clockwise of the heading -> turn right (v2 < 0) */
-  if (err > WF_HOLD_DEADBAND_DDEG || err < -WF_HOLD_DEADBAND_DDEG)
-    v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
-                    -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
-  if (p->scan_ddeg) v2 = wf_scan_v2(s, p, in, err, (int16_t)v2);
+  int16_t v2 = p->scan_ddeg ? wf_scan_v2(s, p, in, err, WF_HOLD_DEADBAND_DDEG)
+                            : wf_hold_v2(p, err, WF_HOLD_DEADBAND_DDEG);
   wf_drive(s, p, p->step1_v1_mrad_s, v2, step, out);
 }
 
