@@ -321,16 +321,14 @@ static uint32_t wf_sincos(uint16_t az) {
   return (uint32_t)cs << 16 | sn;
 }
 
-/* floor(mn * 2^14 / mx) for mn <= mx <= 32768, mx >= 1 (the udiv of
- * (mn << 14) by mx): the quotient is below 2^15, so its top bit is 0 and
- * 15 restoring steps remain, on a remainder below mx <= 2^15 that never
+/* floor(mn * 2^13 / mx) for mn < mx <= 32768 (the udiv of (mn << 13) by
+ * mx): 13 restoring steps, on a remainder below mx whose doubling never
  * carries out of 16 bits. */
-static uint16_t wf_ratio_q14(uint16_t mn, uint16_t mx) {
-  uint16_t r = (uint16_t)(mn >> 1), q = (uint16_t)(mn << 15); /* (mn << 14) << 1 */
-  uint8_t k = 15;
+static uint16_t wf_ratio_q13(uint16_t mn, uint16_t mx) {
+  uint16_t r = mn, q = 0;
+  uint8_t k = 13;
   do {
     r = (uint16_t)(r << 1);
-    if (q & 0x8000u) r |= 1u;
     q = (uint16_t)(q << 1);
     if (r >= mx) {
       r = (uint16_t)(r - mx);
@@ -349,25 +347,33 @@ static const uint16_t wf_atan_knots[34] WF_FLASH = {
     2560u, 2662u, 2761u, 2857u, 2950u, 3040u, 3128u, 3212u, 3295u, 3375u,
     3452u, 3527u, 3600u, 3671u};
 
-/* atan(t / 2^14) in ddeg, rounded, for 0 <= t <= 16384: linear between
- * the two knots around t (knot t >> 9, fraction ((t >> 1) & 255) / 256) in
- * Q3 ddeg (error < 0.17 ddeg), then rounded to ddeg. */
-static uint16_t wf_atan_ddeg(uint16_t t) {
-  uint16_t q3 = wf_knot_lerp(wf_atan_knots + (uint8_t)(t >> 9), (uint8_t)(t >> 1));
+/* atan(u / 2^13) in ddeg, rounded, for 0 <= u <= 8192: linear between
+ * the two knots around u (knot u >> 8, fraction (u & 255) / 256) in Q3
+ * ddeg (error < 0.17 ddeg), then rounded to ddeg. */
+static uint16_t wf_atan_ddeg(uint16_t u) {
+  uint16_t q3 = wf_knot_lerp(wf_atan_knots + (uint8_t)(u >> 8), (uint8_t)u);
   return (uint16_t)((uint16_t)(q3 + 4u) >> 3);
 }
 
 /* Azimuth (ddeg, clockwise from north) of the vector (east dx, north dy),
- * |dx|, |dy| <= 32767, not both 0: atan of the octant's ratio t in [0, 1]
- * (floored to Q14, one division), |error| < 0.62 ddeg with the rounding. */
+ * |dx|, |dy| <= 32767, not both 0: atan of the octant's ratio in [0, 1]
+ * (floored to Q13, one division; the diagonal needs none), |error| < 0.62
+ * ddeg with the rounding. The octant is one byte of flags, so that no
+ * operand has to live across the calls. */
 static uint16_t wf_bearing(int16_t dx, int16_t dy) {
-  uint16_t ax = (uint16_t)(dx < 0 ? -dx : dx), ay = (uint16_t)(dy < 0 ? -dy : dy);
-  uint16_t mn = ax < ay ? ax : ay, mx = ax < ay ? ay : ax, a;
+  uint16_t mn = (uint16_t)(dx < 0 ? -dx : dx), mx = (uint16_t)(dy < 0 ? -dy : dy), a;
+  uint8_t f = (uint8_t)((dx < 0 ? 4u : 0u) | (dy < 0 ? 2u : 0u));
+  if (mn > mx) { /* |dx| > |dy|: the angle from the east-west axis */
+    a = mn;
+    mn = mx;
+    mx = a;
+    f |= 1u;
+  }
   if (mx == 0u) return 0;
-  a = wf_atan_ddeg(wf_ratio_q14(mn, mx));
-  if (ax > ay) a = (uint16_t)(900u - a);
-  if (dy < 0) a = (uint16_t)(1800u - a);
-  if (dx < 0) a = (uint16_t)(3600u - a);
+  a = mn == mx ? 450u : wf_atan_ddeg(wf_ratio_q13(mn, mx));
+  if (f & 1u) a = (uint16_t)(900u - a);
+  if (f & 2u) a = (uint16_t)(1800u - a);
+  if (f & 4u) a = (uint16_t)(3600u - a);
   return a >= 3600u ? (uint16_t)(a - 3600u) : a;
 }
 

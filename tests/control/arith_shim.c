@@ -22,7 +22,7 @@ void wf_arith_sincos(uint16_t az, int16_t *east, int16_t *north) {
   *north = (int16_t)(uint16_t)(en >> 16);
 }
 int16_t wf_arith_q10_mm(int32_t x) { return wf_q10_mm(x); }
-uint16_t wf_arith_atan_ddeg(uint16_t t) { return wf_atan_ddeg(t); }
+uint16_t wf_arith_atan_ddeg(uint16_t t) { return wf_atan_ddeg((uint16_t)(t >> 1)); }
 uint16_t wf_arith_bearing(int16_t dx, int16_t dy) { return wf_bearing(dx, dy); }
 int32_t wf_arith_pose_add(int32_t acc, uint16_t ads, uint8_t neg, uint16_t h, int16_t c) {
   return wf_pose_add(acc, ads, neg, h, c);
