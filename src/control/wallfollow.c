@@ -273,7 +273,7 @@ static const uint16_t wf_sin_knots[114] WF_FLASH = {
  * 0..255) at the fraction f / 256, rounded half up: k[0] +
  * ((k[1] - k[0]) f + 128) >> 8, an 8x8-bit product below 2^16 whose high
  * byte is the shift. */
-static uint16_t wf_knot_lerp(const uint16_t *k, uint8_t f) {
+WF_INLINE static uint16_t wf_knot_lerp(const uint16_t *k, uint8_t f) {
   uint16_t lo = WF_FLASH_WORD(k);
   uint8_t d = (uint8_t)(WF_FLASH_WORD(k + 1) - lo);
   uint16_t x = (uint16_t)((uint16_t)((uint16_t)d * f) + 128u);
@@ -285,22 +285,24 @@ static uint16_t wf_knot_lerp(const uint16_t *k, uint8_t f) {
  * = ((a & 7) << 5) / 256; |error| < 7.2e-5 (0.004 deg). The knot a >> 3
  * is at byte offset (a >> 2) & ~1: two shifts instead of a three-bit
  * shift loop. */
-static uint16_t wf_sin_ddeg(uint16_t a) {
+WF_INLINE static uint16_t wf_sin_ddeg(uint16_t a) {
   return wf_knot_lerp(
       (const uint16_t *)(const void *)((const uint8_t *)wf_sin_knots + ((a >> 2) & 0xFFFEu)),
       (uint8_t)((uint8_t)a << 5));
 }
 
 /* The east (sin az) and north (cos az) components of azimuth az
- * (0..3599 ddeg, clockwise from north) in Q14: east in the low, north in
- * the high half (int16 each; one value, not two pointers: nothing goes
- * through memory). One quadrant reduction for both: in quadrant q
- * (az = 900 q + a) the two magnitudes are sin a and sin(90 deg - a),
- * swapped in the odd quadrants; east is negative in quadrants 2 and 3,
- * north in 1 and 2. */
-static uint32_t wf_sincos(uint16_t az) {
+ * (0..3599 ddeg, clockwise from north) in Q14, returned in registers.
+ * One quadrant reduction for both: in quadrant q (az = 900 q + a) the two
+ * magnitudes are sin a and sin(90 deg - a), swapped in the odd quadrants;
+ * east is negative in quadrants 2 and 3, north in 1 and 2. */
+typedef struct {
+  int16_t e, n;
+} wf_en_t;
+static wf_en_t wf_sincos(uint16_t az) {
   uint8_t q = 0;
   uint16_t sn, cs, t;
+  wf_en_t r;
   if (az >= 1800u) {
     az = (uint16_t)(az - 1800u);
     q = 2u;
@@ -316,9 +318,9 @@ static uint32_t wf_sincos(uint16_t az) {
     sn = cs;
     cs = t;
   }
-  if (q & 2u) sn = (uint16_t)-sn;
-  if ((uint8_t)(q + 1u) & 2u) cs = (uint16_t)-cs;
-  return (uint32_t)cs << 16 | sn;
+  r.e = (int16_t)(q & 2u ? -sn : sn);
+  r.n = (int16_t)((uint8_t)(q + 1u) & 2u ? -cs : cs);
+  return r;
 }
 
 /* floor(mn * 2^13 / mx) for mn < mx <= 32768 (the udiv of (mn << 13) by
@@ -765,9 +767,9 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
     s->target_x_mm = p->target_x_mm;
     s->target_y_mm = p->target_y_mm;
   } else if (WF_HAS_POSE(p)) {
-    uint32_t en = wf_sincos(p->target_az_ddeg);
-    s->target_x_mm = (int16_t)(((int32_t)(int16_t)(uint16_t)en * WF_LINE_FAR_MM) / 16384);
-    s->target_y_mm = (int16_t)(((int32_t)(int16_t)(uint16_t)(en >> 16) * WF_LINE_FAR_MM) / 16384);
+    wf_en_t en = wf_sincos(p->target_az_ddeg);
+    s->target_x_mm = (int16_t)(((int32_t)en.e * WF_LINE_FAR_MM) / 16384);
+    s->target_y_mm = (int16_t)(((int32_t)en.n * WF_LINE_FAR_MM) / 16384);
   }
   k = wf_udiv((uint32_t)p->half_track_um << 13, p->wheel_radius_um); /* 4096 * 2b / r */
   s->k2br_q12 = k < 26000u ? (uint16_t)k : 0u; /* then the quotient < 2^16 */
@@ -858,7 +860,7 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   int16_t l = (int16_t)(uint16_t)in->left_ticks, r = (int16_t)(uint16_t)in->right_ticks;
   int16_t dl, dr, ds;
   uint16_t ads, az;
-  uint32_t en;
+  wf_en_t en;
   uint8_t neg;
   if (!(s->flags2 & WF_G_ENC)) {
     s->enc_l = l;
@@ -881,8 +883,8 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   az = (uint16_t)(in->azimuth_ddeg - (uint16_t)(daz / 2));
   if (az >= 3600u) az = (uint16_t)(az + (daz > 0 ? 3600u : (uint16_t)-3600));
   en = wf_sincos(az);
-  s->x_q10 = wf_pose_add(s->x_q10, ads, neg, p->half_tick_q10, (int16_t)(uint16_t)en);
-  s->y_q10 = wf_pose_add(s->y_q10, ads, neg, p->half_tick_q10, (int16_t)(uint16_t)(en >> 16));
+  s->x_q10 = wf_pose_add(s->x_q10, ads, neg, p->half_tick_q10, en.e);
+  s->y_q10 = wf_pose_add(s->y_q10, ads, neg, p->half_tick_q10, en.n);
 }
 
 /* The point goal's view of one tick, computed once by wf_step after the

@@ -17,9 +17,9 @@ int16_t wf_arith_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t li
   return wf_blind_arc(s, p, lim);
 }
 void wf_arith_sincos(uint16_t az, int16_t *east, int16_t *north) {
-  uint32_t en = wf_sincos(az);
-  *east = (int16_t)(uint16_t)en;
-  *north = (int16_t)(uint16_t)(en >> 16);
+  wf_en_t en = wf_sincos(az);
+  *east = en.e;
+  *north = en.n;
 }
 int16_t wf_arith_q10_mm(int32_t x) { return wf_q10_mm(x); }
 uint16_t wf_arith_atan_ddeg(uint16_t t) { return wf_atan_ddeg((uint16_t)(t >> 1)); }
