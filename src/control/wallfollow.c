@@ -849,7 +849,7 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   int16_t dl, dr, ds;
   uint16_t ads, az;
   wf_en_t en;
-  uint8_t neg;
+  uint8_t neg, i;
   if (!(s->flags2 & WF_G_ENC)) {
     s->enc_l = l;
     s->enc_r = r;
@@ -871,8 +871,10 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   az = (uint16_t)(in->azimuth_ddeg - (uint16_t)(daz / 2));
   if (az >= 3600u) az = (uint16_t)(az + (daz > 0 ? 3600u : (uint16_t)-3600));
   en = wf_sincos(az);
-  s->x_q10 = wf_pose_add(s->x_q10, ads, neg, p->half_tick_q10, en.e);
-  s->y_q10 = wf_pose_add(s->y_q10, ads, neg, p->half_tick_q10, en.n);
+  for (i = 0; i < 2u; ++i) { /* east: sin az; north: cos az */
+    int32_t *acc = i ? &s->y_q10 : &s->x_q10;
+    *acc = wf_pose_add(*acc, ads, neg, p->half_tick_q10, i ? en.n : en.e);
+  }
 }
 
 /* The point goal's view of one tick, computed once by wf_step after the
