@@ -38,8 +38,10 @@
 /* Kept out of its callers (the comment at each use says why). */
 #if defined(__GNUC__)
 #define WF_NOINLINE __attribute__((noinline))
+#define WF_INLINE __inline__ __attribute__((always_inline))
 #else
 #define WF_NOINLINE
+#define WF_INLINE
 #endif
 
 /* Constant tables live in program memory: on the ATmega162 a const table
@@ -132,15 +134,6 @@ static uint32_t wf_mul16(uint16_t a, uint16_t b) {
  * (num + den / 2) / den for num >= 0 and -((-num + den / 2) / den) below 0)
  * are done by wf_udiv on the magnitude, with den / 2 = den >> 1; the sign is
  * put back by the caller. */
-
-/* num / 8 rounded (WF_HOLD_GAIN_DEN), without a division call. */
-#if WF_HOLD_GAIN_DEN != 8
-#error "wf_round_div8 assumes WF_HOLD_GAIN_DEN == 8"
-#endif
-static int32_t wf_round_div8(int32_t num) {
-  if (num >= 0) return (int32_t)(((uint32_t)num + 4u) >> 3);
-  return -(int32_t)(((uint32_t)(-num) + 4u) >> 3);
-}
 
 /* r + t, or 0xFFFFFFFF once the sum passes 0x7FFFFFFF (and from then on:
  * 0xFFFFFFFF + t carries). */
@@ -271,7 +264,7 @@ static const uint16_t wf_sin_knots[114] WF_FLASH = {
  * 0..255) at the fraction f / 256, rounded half up: k[0] +
  * ((k[1] - k[0]) f + 128) >> 8, an 8x8-bit product below 2^16 whose high
  * byte is the shift. */
-static uint16_t wf_knot_lerp(const uint16_t *k, uint8_t f) {
+WF_INLINE static uint16_t wf_knot_lerp(const uint16_t *k, uint8_t f) {
   uint16_t lo = WF_FLASH_WORD(k);
   uint8_t d = (uint8_t)(WF_FLASH_WORD(k + 1) - lo);
   uint16_t x = (uint16_t)((uint16_t)((uint16_t)d * f) + 128u);
@@ -283,45 +276,52 @@ static uint16_t wf_knot_lerp(const uint16_t *k, uint8_t f) {
  * = ((a & 7) << 5) / 256; |error| < 7.2e-5 (0.004 deg). The knot a >> 3
  * is at byte offset (a >> 2) & ~1: two shifts instead of a three-bit
  * shift loop. */
-static uint16_t wf_sin_ddeg(uint16_t a) {
+WF_INLINE static uint16_t wf_sin_ddeg(uint16_t a) {
   return wf_knot_lerp(
       (const uint16_t *)(const void *)((const uint8_t *)wf_sin_knots + ((a >> 2) & 0xFFFEu)),
       (uint8_t)((uint8_t)a << 5));
 }
 
-/* sin(az ddeg) in Q14 for az 0..3599 (the east component of azimuth az,
- * clockwise from north; the north one is the sine of az + 90 deg): the
- * quarter wave mirrored in the 2nd and 4th quadrants, negated in the 3rd
- * and 4th. */
-static int16_t wf_sine(uint16_t az) {
+/* The east (sin az) and north (cos az) components of azimuth az
+ * (0..3599 ddeg, clockwise from north) in Q14, returned in registers.
+ * One quadrant reduction for both: in quadrant q (az = 900 q + a) the two
+ * magnitudes are sin a and sin(90 deg - a), swapped in the odd quadrants;
+ * east is negative in quadrants 2 and 3, north in 1 and 2. */
+typedef struct {
+  int16_t e, n;
+} wf_en_t;
+static wf_en_t wf_sincos(uint16_t az) {
   uint8_t q = 0;
-  uint16_t v;
-  while (az >= 900u) {
+  uint16_t sn, cs, t;
+  wf_en_t r;
+  if (az >= 1800u) {
+    az = (uint16_t)(az - 1800u);
+    q = 2u;
+  }
+  if (az >= 900u) {
     az = (uint16_t)(az - 900u);
     ++q;
   }
-  if (q & 1u) az = (uint16_t)(900u - az);
-  v = wf_sin_ddeg(az);
-  return (q & 2u) ? (int16_t)-(int16_t)v : (int16_t)v;
+  sn = wf_sin_ddeg(az);
+  cs = wf_sin_ddeg((uint16_t)(900u - az));
+  if (q & 1u) {
+    t = sn;
+    sn = cs;
+    cs = t;
+  }
+  r.e = (int16_t)(q & 2u ? -sn : sn);
+  r.n = (int16_t)((uint8_t)(q + 1u) & 2u ? -cs : cs);
+  return r;
 }
 
-/* az + 90 deg, wrapped to 0..3599 (az 0..3599): the azimuth whose sine is
- * az's cosine. */
-static uint16_t wf_quarter_on(uint16_t az) {
-  az = (uint16_t)(az + 900u);
-  return az >= 3600u ? (uint16_t)(az - 3600u) : az;
-}
-
-/* floor(mn * 2^14 / mx) for mn <= mx <= 32768, mx >= 1 (the udiv of
- * (mn << 14) by mx): the quotient is below 2^15, so its top bit is 0 and
- * 15 restoring steps remain, on a remainder below mx <= 2^15 that never
+/* floor(mn * 2^13 / mx) for mn < mx <= 32768 (the udiv of (mn << 13) by
+ * mx): 13 restoring steps, on a remainder below mx whose doubling never
  * carries out of 16 bits. */
-static uint16_t wf_ratio_q14(uint16_t mn, uint16_t mx) {
-  uint16_t r = (uint16_t)(mn >> 1), q = (uint16_t)(mn << 15); /* (mn << 14) << 1 */
-  uint8_t k = 15;
+static uint16_t wf_ratio_q13(uint16_t mn, uint16_t mx) {
+  uint16_t r = mn, q = 0;
+  uint8_t k = 13;
   do {
     r = (uint16_t)(r << 1);
-    if (q & 0x8000u) r |= 1u;
     q = (uint16_t)(q << 1);
     if (r >= mx) {
       r = (uint16_t)(r - mx);
@@ -340,25 +340,33 @@ static const uint16_t wf_atan_knots[34] WF_FLASH = {
     2560u, 2662u, 2761u, 2857u, 2950u, 3040u, 3128u, 3212u, 3295u, 3375u,
     3452u, 3527u, 3600u, 3671u};
 
-/* atan(t / 2^14) in ddeg, rounded, for 0 <= t <= 16384: linear between
- * the two knots around t (knot t >> 9, fraction ((t >> 1) & 255) / 256) in
- * Q3 ddeg (error < 0.17 ddeg), then rounded to ddeg. */
-static uint16_t wf_atan_ddeg(uint16_t t) {
-  uint16_t q3 = wf_knot_lerp(wf_atan_knots + (uint8_t)(t >> 9), (uint8_t)(t >> 1));
+/* atan(u / 2^13) in ddeg, rounded, for 0 <= u <= 8192: linear between
+ * the two knots around u (knot u >> 8, fraction (u & 255) / 256) in Q3
+ * ddeg (error < 0.17 ddeg), then rounded to ddeg. */
+static uint16_t wf_atan_ddeg(uint16_t u) {
+  uint16_t q3 = wf_knot_lerp(wf_atan_knots + (uint8_t)(u >> 8), (uint8_t)u);
   return (uint16_t)((uint16_t)(q3 + 4u) >> 3);
 }
 
 /* Azimuth (ddeg, clockwise from north) of the vector (east dx, north dy),
- * |dx|, |dy| <= 32767, not both 0: atan of the octant's ratio t in [0, 1]
- * (floored to Q14, one division), |error| < 0.62 ddeg with the rounding. */
+ * |dx|, |dy| <= 32767, not both 0: atan of the octant's ratio in [0, 1]
+ * (floored to Q13, one division; the diagonal needs none), |error| < 0.62
+ * ddeg with the rounding. The octant is one byte of flags, so that no
+ * operand has to live across the calls. */
 static uint16_t wf_bearing(int16_t dx, int16_t dy) {
-  uint16_t ax = (uint16_t)(dx < 0 ? -dx : dx), ay = (uint16_t)(dy < 0 ? -dy : dy);
-  uint16_t mn = ax < ay ? ax : ay, mx = ax < ay ? ay : ax, a;
+  uint16_t mn = (uint16_t)(dx < 0 ? -dx : dx), mx = (uint16_t)(dy < 0 ? -dy : dy), a;
+  uint8_t f = (uint8_t)((dx < 0 ? 4u : 0u) | (dy < 0 ? 2u : 0u));
+  if (mn > mx) { /* |dx| > |dy|: the angle from the east-west axis */
+    a = mn;
+    mn = mx;
+    mx = a;
+    f |= 1u;
+  }
   if (mx == 0u) return 0;
-  a = wf_atan_ddeg(wf_ratio_q14(mn, mx));
-  if (ax > ay) a = (uint16_t)(900u - a);
-  if (dy < 0) a = (uint16_t)(1800u - a);
-  if (dx < 0) a = (uint16_t)(3600u - a);
+  a = mn == mx ? 450u : wf_atan_ddeg(wf_ratio_q13(mn, mx));
+  if (f & 1u) a = (uint16_t)(900u - a);
+  if (f & 2u) a = (uint16_t)(1800u - a);
+  if (f & 4u) a = (uint16_t)(3600u - a);
   return a >= 3600u ? (uint16_t)(a - 3600u) : a;
 }
 
@@ -807,9 +815,9 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
     s->target_x_mm = p->target_x_mm;
     s->target_y_mm = p->target_y_mm;
   } else if (WF_HAS_POSE(p)) {
-    int16_t e = wf_sine(p->target_az_ddeg), n = wf_sine(wf_quarter_on(p->target_az_ddeg));
-    s->target_x_mm = (int16_t)(((int32_t)e * WF_LINE_FAR_MM) / 16384);
-    s->target_y_mm = (int16_t)(((int32_t)n * WF_LINE_FAR_MM) / 16384);
+    wf_en_t en = wf_sincos(p->target_az_ddeg);
+    s->target_x_mm = (int16_t)(((int32_t)en.e * WF_LINE_FAR_MM) / 16384);
+    s->target_y_mm = (int16_t)(((int32_t)en.n * WF_LINE_FAR_MM) / 16384);
   }
   k = wf_udiv((uint32_t)p->half_track_um << 13, p->wheel_radius_um); /* 4096 * 2b / r */
   s->k2br_q12 = k < 26000u ? (uint16_t)k : 0u; /* then the quotient < 2^16 */
@@ -869,21 +877,22 @@ static int16_t wf_q10_mm(int32_t x) {
   return x >= 0 ? (int16_t)m : (int16_t)-(int16_t)m;
 }
 
-/* acc + ds * ((h * c + 8192) >> 14) (an arithmetic shift), ds = +-ads,
- * 1 <= ads < 2^14 (neg: ds < 0), |c| <= 16384, wrapping as int32 addition
- * does on every target: on the magnitudes with 16x16-bit products; a
- * negative h c rounds as (8192 - |h c|) >> 14 = -((|h c| + 8191) >> 14).
- * A tick's travel is a few half ticks: then ads * step by additions (a
- * product costs more). */
-static int32_t wf_pose_add(int32_t acc, uint16_t ads, uint8_t neg, uint16_t h, int16_t c) {
-  uint32_t x = wf_mul16(h, (uint16_t)(c < 0 ? -c : c)) + (c < 0 ? 8191u : 8192u);
+/* acc + ds * ((h * c + 8192) >> 14) (an arithmetic shift), ds = +-ads
+ * (neg: ds < 0), 1 <= ads < 2^14, |c| <= 16384,
+ * wrapping as int32 addition does on every target: on the magnitudes with
+ * 16x16-bit products; a negative h c rounds as (8192 - |h c|) >> 14 =
+ * -((|h c| + 8191) >> 14). A tick's travel is a few half ticks: then
+ * ads * step by additions (a product costs more). */
+WF_INLINE static int32_t wf_pose_add(int32_t acc, uint16_t ads, uint8_t neg, uint16_t h, int16_t c) {
+  uint8_t cneg = c < 0;
+  uint32_t x = wf_mul16(h, (uint16_t)(cneg ? -c : c)) + (cneg ? 8191u : 8192u);
   uint16_t step = WF_BITS(x, 14);
   uint32_t d = step;
   if (ads > 3u)
     d = wf_mul16(ads, step);
   else if (ads > 1u)
     d += ads > 2u ? (uint32_t)step + step : step;
-  if ((c < 0) != neg) return (int32_t)((uint32_t)acc - d);
+  if (cneg != neg) return (int32_t)((uint32_t)acc - d);
   return (int32_t)((uint32_t)acc + d);
 }
 
@@ -899,6 +908,7 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   int16_t l = (int16_t)(uint16_t)in->left_ticks, r = (int16_t)(uint16_t)in->right_ticks;
   int16_t dl, dr, ds;
   uint16_t ads, az;
+  wf_en_t en;
   uint8_t neg, i;
   if (!(s->flags2 & WF_G_ENC)) {
     s->enc_l = l;
@@ -920,10 +930,10 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   /* the azimuth is valid (0..3599) and |daz / 2| <= 900: one wrap at most */
   az = (uint16_t)(in->azimuth_ddeg - (uint16_t)(daz / 2));
   if (az >= 3600u) az = (uint16_t)(az + (daz > 0 ? 3600u : (uint16_t)-3600));
-  for (i = 0; i < 2u; ++i) { /* east: sin az; north: cos az = sin(az + 90 deg) */
+  en = wf_sincos(az);
+  for (i = 0; i < 2u; ++i) { /* east: sin az; north: cos az */
     int32_t *acc = i ? &s->y_q10 : &s->x_q10;
-    *acc = wf_pose_add(*acc, ads, neg, p->half_tick_q10, wf_sine(az));
-    az = wf_quarter_on(az);
+    *acc = wf_pose_add(*acc, ads, neg, p->half_tick_q10, i ? en.n : en.e);
   }
 }
 
@@ -971,13 +981,34 @@ static uint16_t wf_goal_bearing(const wf_goal_t *g) {
   return m->bearing;
 }
 
+/* The compass heading hold (Step 1, Step 4's drive on, the approach):
+ * v2 = -round(7 err / 8) (WF_HOLD_GAIN_NUM / WF_HOLD_GAIN_DEN, halves away
+ * from zero) (err: goal - heading, ddeg, > 0 when the goal is
+ * clockwise of the heading -> a right turn, v2 < 0), within
+ * +-step2_v2; 0 within +-deadband. |err| <= 1800: 7 err fits 16 bits. */
+#if WF_HOLD_GAIN_DEN != 8 || WF_HOLD_GAIN_NUM > 18
+#error "wf_hold_v2 assumes WF_HOLD_GAIN_DEN == 8 and 1800 WF_HOLD_GAIN_NUM < 2^15"
+#endif
+static int16_t wf_hold_v2(const wf_params_t *p, int16_t err, int16_t deadband) {
+  int16_t v = p->step2_v2_mrad_s, n, r;
+  if (err <= deadband && err >= -deadband) return 0;
+  n = (int16_t)(err * WF_HOLD_GAIN_NUM);
+  r = n >= 0 ? (int16_t)((uint16_t)(n + 4) >> 3) : (int16_t)-(int16_t)((uint16_t)(4 - n) >> 3);
+  /* -r clamped to [-v, v] in wf_clamp32's order (a negative v, set by hand
+   * after wf_init, gives -v); -v = 32768 saturates to 32767, the same
+   * after wf_drive's clamp to +-10000 */
+  if (r > v) return v == -32768 ? (int16_t)32767 : (int16_t)-v;
+  if (-r > v) return v;
+  return (int16_t)-r;
+}
+
 /* The scan of Steps 1 and 4's drive on: v2 = +-step2_v2, reversed when
- * the heading is scan_ddeg past the goal heading (err: goal - heading,
- * > 0 when the goal is clockwise of the heading); the heading hold's v2
- * (hold) while U1 or U2 hears something within the gate. */
+ * the heading is scan_ddeg past the goal heading (err as wf_hold_v2's);
+ * the heading hold's v2 (with that deadband) while U1 or U2 hears
+ * something within the gate. */
 WF_NOINLINE
 static int16_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
-                          int16_t err, int16_t hold) {
+                          int16_t err, int16_t deadband) {
   int16_t a = (int16_t)p->scan_ddeg, v = p->step2_v2_mrad_s;
   uint8_t f = s->flags2;
   /* a face close beside on the side away from the wall side: swing away
@@ -988,7 +1019,7 @@ static int16_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t 
     /* something ahead within the gate: hold the heading, so that Eq. 6
      * meets it square (and Step 2 starts as the paper's does) */
     if (in->echo_us[WF_U1] < s->echo_gate_us || in->echo_us[WF_U2] < s->echo_gate_us)
-      return hold;
+      return wf_hold_v2(p, err, deadband);
     if (err >= a) f |= WF_G_SCAN_R;
     if (err <= -a) f = (uint8_t)(f & ~WF_G_SCAN_R);
   }
@@ -1006,24 +1037,25 @@ static int16_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t 
  * repulsion is the wall following). */
 static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                         const wf_goal_t *g, uint8_t step, wf_output_t *out) {
-  int16_t err = wf_angle_diff(wf_goal_bearing(g), in->azimuth_ddeg);
-  int32_t v2, u = p->step1_v1_mrad_s, lo = p->step2_v1_mrad_s;
+  int16_t err = wf_angle_diff(wf_goal_bearing(g), in->azimuth_ddeg), v2;
+  int32_t u = p->step1_v1_mrad_s, lo = p->step2_v1_mrad_s;
   uint32_t d2;
   if (err > WF_PF_PIVOT_DDEG || err < -WF_PF_PIVOT_DDEG) {
     wf_drive(s, p, 0, err > 0 ? -(int32_t)p->turn_v2_mrad_s : p->turn_v2_mrad_s,
              (uint8_t)(step | WF_CENTRE), out);
     return;
   }
-  v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
-                  -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
   /* within the ramp's box the squared distance decides; outside it, it is
    * beyond the ramp */
   d2 = wf_goal_within(g, WF_PF_RAMP_MM - 1) ? wf_goal_d2(g) : 0xFFFFFFFFu;
-  if (d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM) {
-    if (p->scan_ddeg) v2 = wf_scan_v2(s, p, in, err, (int16_t)v2); /* none near the point */
-  } else if (u > lo) {
-    uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)d2 >> 2));
-    u = lo + (int32_t)WF_BITS(x, 14);
+  if (d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && p->scan_ddeg) {
+    v2 = wf_scan_v2(s, p, in, err, -1); /* none near the point; no deadband */
+  } else {
+    v2 = wf_hold_v2(p, err, -1);
+    if (d2 < (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && u > lo) {
+      uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)d2 >> 2));
+      u = lo + (int32_t)WF_BITS(x, 14);
+    }
   }
   wf_drive(s, p, u, v2, (uint8_t)(step | WF_CENTRE), out);
 }
@@ -1076,12 +1108,8 @@ static int wf_line_met(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g) 
 static void wf_drive_to_target(wf_state_t *s, const wf_params_t *p,
                                const wf_input_t *in, uint8_t step, wf_output_t *out) {
   int16_t err = wf_angle_diff(p->target_az_ddeg, in->azimuth_ddeg);
-  int32_t v2 = 0;
-  /* err > 0: the target is clockwise of the heading -> turn right (v2 < 0) */
-  if (err > WF_HOLD_DEADBAND_DDEG || err < -WF_HOLD_DEADBAND_DDEG)
-    v2 = wf_clamp32(-wf_round_div8((int32_t)err * WF_HOLD_GAIN_NUM),
-                    -(int32_t)p->step2_v2_mrad_s, (int32_t)p->step2_v2_mrad_s);
-  if (p->scan_ddeg) v2 = wf_scan_v2(s, p, in, err, (int16_t)v2);
+  int16_t v2 = p->scan_ddeg ? wf_scan_v2(s, p, in, err, WF_HOLD_DEADBAND_DDEG)
+                            : wf_hold_v2(p, err, WF_HOLD_DEADBAND_DDEG);
   wf_drive(s, p, p->step1_v1_mrad_s, v2, step, out);
 }
 
