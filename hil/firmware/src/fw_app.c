@@ -1,6 +1,8 @@
 /* echorig firmware application (see fw_app.h). Portable C99. */
 #include "echorig/fw/fw_app.h"
 
+#include <stddef.h>
+
 #include "echorig/fw/board.h"
 
 #define SAT16_INC(x) do { if ((x) != 0xFFFFu) ++(x); } while (0)
@@ -13,6 +15,17 @@ static uint8_t app_flags(const fw_app_t *a) {
   f |= HIL_FLAG_ROBOT_MODE;
 #endif
   return f;
+}
+
+/* At least d us since *since at this pass's clock read. Out of line (GCC):
+ * each inline copy of the 32-bit subtract and compare costs the AVR
+ * ~20 B more than a call (and no clone: a clone would take *since by
+ * value, loaded at each call). */
+#if defined(__GNUC__)
+__attribute__((noinline, noclone))
+#endif
+static int elapsed(const fw_app_t *a, const uint32_t *since, uint32_t d) {
+  return a->now_us - *since >= d;
 }
 
 uint32_t fw_app_stale_timeout_us(const fw_app_t *a) {
@@ -264,13 +277,29 @@ static uint16_t sat16(uint32_t x) {
   return x > 0xFFFFu ? (uint16_t)0xFFFFu : (uint16_t)x;
 }
 
+/* The decoder's five rejection counters and STATUS's, in the same order. */
+#define FW_DEC_ERR(i) \
+  (offsetof(hil_decoder_stats_t, crc_errors) + (i) * sizeof(uint32_t))
+#define FW_ST_ERR(i) (offsetof(hil_status_t, crc_errors) + (i) * sizeof(uint16_t))
+typedef char fw_err_counters_in_order[
+    FW_DEC_ERR(4) == offsetof(hil_decoder_stats_t, length_errors) &&
+    FW_DEC_ERR(1) == offsetof(hil_decoder_stats_t, framing_errors) &&
+    FW_DEC_ERR(2) == offsetof(hil_decoder_stats_t, version_errors) &&
+    FW_DEC_ERR(3) == offsetof(hil_decoder_stats_t, type_errors) &&
+    FW_ST_ERR(4) == offsetof(hil_status_t, length_errors) &&
+    FW_ST_ERR(1) == offsetof(hil_status_t, framing_errors) &&
+    FW_ST_ERR(2) == offsetof(hil_status_t, version_errors) &&
+    FW_ST_ERR(3) == offsetof(hil_status_t, type_errors) ? 1 : -1];
+
+/* crc, framing, version, type and length errors, saturated (one loop: five
+ * copies of the 32-bit load and call cost ~100 B of flash more). */
 static void sync_decoder_stats(fw_app_t *a) {
-  const hil_decoder_stats_t *d = &a->dec.stats;
-  a->st.crc_errors = sat16(d->crc_errors);
-  a->st.framing_errors = sat16(d->framing_errors);
-  a->st.version_errors = sat16(d->version_errors);
-  a->st.type_errors = sat16(d->type_errors);
-  a->st.length_errors = sat16(d->length_errors);
+  const uint8_t *d = (const uint8_t *)&a->dec.stats;
+  uint8_t *st = (uint8_t *)&a->st;
+  uint8_t i;
+  for (i = 0; i < 5u; ++i)
+    *(uint16_t *)(void *)(st + FW_ST_ERR(i)) =
+        sat16(*(const uint32_t *)(const void *)(d + FW_DEC_ERR(i)));
 }
 
 /* Decode what has arrived, at most FW_RX_BUDGET bytes per main-loop pass:
@@ -327,7 +356,7 @@ static void update_clock(fw_app_t *a) {
 
 static void check_stale(fw_app_t *a) {
   if (a->stale || !a->ever_data) return;
-  if (a->now_us - a->last_data_us >= fw_app_stale_timeout_us(a)) {
+  if (elapsed(a, &a->last_data_us, fw_app_stale_timeout_us(a))) {
     a->stale = 1;
     stop_servos();
     SAT16_INC(a->st.stale_stops);
@@ -422,14 +451,14 @@ void fw_app_poll(fw_app_t *a) {
    * HELLO inside it is answered when it has passed: one BOOT for any number
    * of HELLOs in between, so a HELLO flood can neither saturate the TX line
    * nor starve the loop); else every FW_BOOT_REPEAT_US until PARAMS apply */
-  if (a->hello_pending ? a->now_us - a->last_hello_us >= FW_HELLO_MIN_INTERVAL_US
+  if (a->hello_pending ? elapsed(a, &a->last_hello_us, FW_HELLO_MIN_INTERVAL_US)
                        : (!(a->st.flags & HIL_FLAG_PARAMS_SET) &&
-                          a->now_us - a->last_boot_us >= FW_BOOT_REPEAT_US)) {
+                          elapsed(a, &a->last_boot_us, FW_BOOT_REPEAT_US))) {
     if (a->hello_pending) a->last_hello_us = a->now_us;
     a->hello_pending = 0;
     send_boot(a);
   }
-  if (a->now_us - a->last_status_us >= FW_STATUS_PERIOD_US) send_status(a);
+  if (elapsed(a, &a->last_status_us, FW_STATUS_PERIOD_US)) send_status(a);
 }
 
 uint32_t fw_app_idle_budget_us(const fw_app_t *a) {
