@@ -331,27 +331,25 @@ static void read_link(fw_app_t *a) {
 }
 
 static void update_clock(fw_app_t *a) {
-  uint32_t d;
+  uint32_t d, ms = 0;
+  uint16_t r;
   a->now_us = board_micros();
   d = a->now_us - a->prev_us;
   a->prev_us = a->now_us;
   if (d >= 60000u) { /* rare (long stall): one division */
-    a->up_ms += d / 1000u;
+    ms = d / 1000u;
     d %= 1000u;
   }
   /* usual case, d < 60 ms: no 32-bit division on the AVR; the ms are
    * counted in registers (the loop runs once per ms since the last pass,
-   * tens of times when the loop slept) and stored once */
-  {
-    uint16_t r = (uint16_t)(a->up_rem_us + (uint16_t)d);
-    uint8_t ms = 0;
-    while (r >= 1000u) {
-      r = (uint16_t)(r - 1000u);
-      ++ms;
-    }
-    a->up_rem_us = r;
-    a->up_ms += ms;
+   * tens of times when the loop slept) and uptime is stored once */
+  r = (uint16_t)(a->up_rem_us + (uint16_t)d);
+  while (r >= 1000u) {
+    r = (uint16_t)(r - 1000u);
+    ++ms;
   }
+  a->up_rem_us = r;
+  a->up_ms += ms;
 }
 
 static void check_stale(fw_app_t *a) {
