@@ -189,6 +189,12 @@ static void on_sensor(fw_app_t *a, const hil_frame_t *f) {
 }
 #endif
 
+typedef char fw_part_bits[FW_PART_SCALARS == 1u << HIL_PARAMS_SCALARS &&
+                                  FW_PART_LEFT == 1u << HIL_PARAMS_LEFT &&
+                                  FW_PART_RIGHT == 1u << HIL_PARAMS_RIGHT
+                              ? 1
+                              : -1];
+
 static void on_params(fw_app_t *a, const hil_frame_t *f) {
   hil_link_params_t link;
   uint8_t part = 0xFF;
@@ -200,44 +206,37 @@ static void on_params(fw_app_t *a, const hil_frame_t *f) {
     send_ack(a, part, (uint8_t)rc, 0);
     return;
   }
-  switch (part) {
-    case HIL_PARAMS_SCALARS: a->pending_parts |= FW_PART_SCALARS; break;
-    case HIL_PARAMS_LEFT: a->pending_parts |= FW_PART_LEFT; break;
-    case HIL_PARAMS_RIGHT: a->pending_parts |= FW_PART_RIGHT; break;
-    case HIL_PARAMS_EXT: a->pending_parts |= FW_PART_EXT; break;
-    case HIL_PARAMS_LINK:
-      if (link.period_ms < 10u || link.period_ms > 1000u ||
-          link.stale_periods < 1u) {
-        send_ack(a, part, HIL_E_VALUE, 0);
-        return;
-      }
-      a->period_ms = link.period_ms;
-      a->stale_periods = link.stale_periods;
-      break;
-    case HIL_PARAMS_APPLY: {
-      int chk;
-      if ((a->pending_parts & FW_PART_REQUIRED) != FW_PART_REQUIRED) {
-        send_ack(a, part, HIL_E_PARAMS_INCOMPLETE, a->pending_parts);
-        return;
-      }
-      a->pending_parts = 0;
-      chk = wf_params_check(&a->params);
-      if (chk != WF_OK) {
-        /* back to the defaults, PARAMS_SET clear */
-        wf_params_default(&a->params);
-        wf_init(&a->wf, &a->params);
-        a->st.flags = (uint8_t)(a->st.flags & ~HIL_FLAG_PARAMS_SET);
-        send_ack(a, part, HIL_E_PARAMS_INVALID, (uint8_t)chk);
-        return;
-      }
-      wf_init(&a->wf, &a->params);
-      a->have_last = 0; /* a new run: any tick is new */
-      a->st.flags |= HIL_FLAG_PARAMS_SET;
-      break;
-    }
-    default:
-      send_ack(a, part, HIL_E_VALUE, 0);
+  /* hil_unpack_params accepts the parts SCALARS..APPLY only, and LINK's
+   * values only in their range */
+  if (part == HIL_PARAMS_LINK) {
+    a->period_ms = link.period_ms;
+    a->stale_periods = link.stale_periods;
+  } else if (part == HIL_PARAMS_APPLY) {
+    int chk;
+    if ((a->pending_parts & FW_PART_REQUIRED) != FW_PART_REQUIRED) {
+      send_ack(a, part, HIL_E_PARAMS_INCOMPLETE, a->pending_parts);
       return;
+    }
+    a->pending_parts = 0;
+    chk = wf_params_check(&a->params);
+    if (chk != WF_OK) {
+      /* back to the defaults, PARAMS_SET clear */
+      wf_params_default(&a->params);
+      wf_init(&a->wf, &a->params);
+      a->st.flags = (uint8_t)(a->st.flags & ~HIL_FLAG_PARAMS_SET);
+      send_ack(a, part, HIL_E_PARAMS_INVALID, (uint8_t)chk);
+      return;
+    }
+    wf_init(&a->wf, &a->params);
+    a->have_last = 0; /* a new run: any tick is new */
+    a->st.flags |= HIL_FLAG_PARAMS_SET;
+  } else if (part <= HIL_PARAMS_RIGHT) { /* SCALARS, LEFT, RIGHT: bits 0..2 */
+    a->pending_parts = (uint8_t)(a->pending_parts | (1u << part));
+  } else if (part == HIL_PARAMS_EXT) {
+    a->pending_parts |= FW_PART_EXT;
+  } else {
+    send_ack(a, part, HIL_E_VALUE, 0);
+    return;
   }
   if (a->pending_parts) a->st.flags = (uint8_t)(a->st.flags & ~HIL_FLAG_PARAMS_SET);
   send_ack(a, part, HIL_OK, 0);
