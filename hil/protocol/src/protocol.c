@@ -224,15 +224,11 @@ HIL_LAYOUT_FITS(ext_layout_fits, wf_params_t, gate_mm, leave_spin);
   } while (0)
 
 /* One pass over the raw frame: CRC and COBS together, byte by byte, with
- * nothing called per byte. Three runs through one loop body (one copy of
- * the CRC step and of the COBS output: flash): version and type, the body,
- * then the CRC itself (not folded into the CRC). */
+ * nothing called per byte. */
 size_t hil_encode_frame(uint8_t type, const uint8_t *body, size_t len,
                         uint8_t *out, size_t cap) {
   uint8_t *code_at, *w;
-  uint8_t code = 1, k = 2, run = 0, b;
-  uint8_t head[2], tail[2];
-  const uint8_t *src = head;
+  uint8_t code = 1, i, n, b;
   uint16_t crc = 0xFFFFu;
 
   if (len > HIL_MAX_BODY || out == NULL || (len > 0 && body == NULL)) {
@@ -245,28 +241,21 @@ size_t hil_encode_frame(uint8_t type, const uint8_t *body, size_t len,
   out[0] = 0x00; /* leading delimiter */
   code_at = out + 1;
   w = out + 2;
-  head[0] = (uint8_t)HIL_PROTOCOL_VERSION;
-  head[1] = type;
-  for (;;) {
-    while (k > 0u) {
-      b = *src++;
-      --k;
-      if (run != 2u) CRC16_STEP(crc, b);
-      COBS_PUT(b);
-    }
-    if (run == 0u) {
-      src = body;
-      k = (uint8_t)len;
-    } else if (run == 1u) {
-      tail[0] = (uint8_t)(crc & 0xFFu); /* CRC, little-endian */
-      tail[1] = (uint8_t)(crc >> 8);
-      src = tail;
-      k = 2;
-    } else {
-      break;
-    }
-    ++run;
+  b = (uint8_t)HIL_PROTOCOL_VERSION;
+  CRC16_STEP(crc, b);
+  COBS_PUT(b);
+  CRC16_STEP(crc, type);
+  COBS_PUT(type);
+  n = (uint8_t)len;
+  for (i = 0; i < n; ++i) {
+    b = body[i];
+    CRC16_STEP(crc, b);
+    COBS_PUT(b);
   }
+  b = (uint8_t)(crc & 0xFFu); /* CRC, little-endian */
+  COBS_PUT(b);
+  b = (uint8_t)(crc >> 8);
+  COBS_PUT(b);
   *code_at = code;
   *w++ = 0x00; /* trailing delimiter */
   return (size_t)(w - out);
