@@ -210,6 +210,8 @@ struct ControllerConfig {
                                     // hit, U4 closer swings the scan away; 0: off (paper)
   bool leave_spin = false;          // Step 4's turn on the spot at turn_v2; false: Step 2's
                                     // forward arc
+  double align_spin = 0.15;         // m: Step 2 after a hit with U1/U2 closer than this
+                                    // turns on the spot at turn_v2; 0: off (paper: the arc)
 };
 
 // ---------------------------------------------------------------- sim

@@ -14,6 +14,7 @@
 #define WF_F_BADPARAM 0x08u /* wf_init saw bad params: stay stopped */
 
 #define WF_NONE16 0xFFFFu
+#define WF_HIT_SPIN 0x20u /* = WF_G_SPIN (flags2), from wf_obstacle_ahead */
 
 /* A build without the point goal (-DWF_POINT_GOAL=0, for an MCU with less
  * flash) refuses goal = WF_GOAL_POINT in wf_params_check and drops its code. */
@@ -420,7 +421,8 @@ static const wf_params_t wf_defaults WF_FLASH = {
     WF_DEFAULT_LOST_LEAVE, /* lost_leave */
     WF_DEFAULT_LOOP_LEAVE, /* loop_leave */
     WF_DEFAULT_SIDE_GUARD_MM, /* side_guard_mm */
-    WF_DEFAULT_LEAVE_SPIN /* leave_spin */
+    WF_DEFAULT_LEAVE_SPIN, /* leave_spin */
+    WF_DEFAULT_ALIGN_SPIN_MM /* align_spin_mm */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -450,7 +452,7 @@ static int wf_speed_ok(int16_t v, int16_t lo) { return v >= lo && v <= 10000; }
 
 static int wf_extra_check(const wf_params_t *p) {
   if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u ||
-      p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u)
+      p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u || p->align_spin_mm > 4000u)
     return WF_EPARAM_DISTANCE;
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
   if (p->goal > WF_GOAL_LINE || (p->goal != WF_GOAL_AREA && !WF_POINT_GOAL))
@@ -687,12 +689,15 @@ static int wf_front_close(const wf_state_t *s, const wf_input_t *in) {
  * With the guard on, one closer than safe_D while the other is silent is a
  * hit too (a vertex or an edge that only one beam hears: without it the
  * robot goes on to the guard's distance). On the larger (hi) and the
- * smaller (lo) echo; "no echo" is the largest value. */
-WF_NOINLINE static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
+ * smaller (lo) echo; "no echo" is the largest value. 0: no hit; a hit:
+ * nonzero, with WF_G_SPIN set when the nearer echo is within
+ * align_spin_mm (wf_hit passes it on to Step 2). */
+WF_NOINLINE static uint8_t wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
   uint16_t a = in->echo_us[WF_U1], b = in->echo_us[WF_U2];
   uint16_t hi = a > b ? a : b, lo = a > b ? b : a;
   if (hi == WF_NO_ECHO && s->echo_guard_us) hi = lo;
-  return hi < s->echo_safe_us || lo < s->echo_guard_us;
+  if (!(hi < s->echo_safe_us || lo < s->echo_guard_us)) return 0;
+  return lo < s->echo_spin_us ? (uint8_t)(WF_HIT_SPIN | 1u) : 1u;
 }
 
 /* Side guard: the front side sonar on the wall side (other = 0) or on the
@@ -714,6 +719,7 @@ static int wf_side_close(const wf_state_t *s, const wf_params_t *p, const wf_inp
 #define WF_G_SCAN_R 0x08u   /* Steps 1/4: the scan swings to the right */
 #define WF_G_BLIND_HOLD 0x10u /* Step 3: the front guard fired while both
                                  side sonars were silent */
+#define WF_G_SPIN WF_HIT_SPIN /* Step 2: the hit was within align_spin_mm */
 
 static void wf_enter(wf_state_t *s, uint8_t step) {
   s->step = step;
@@ -727,7 +733,7 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
   s->guard_left_ddeg = 0;
   s->loop_ddeg = 0;
   s->flags = (uint8_t)(s->flags & ~(WF_F_E_PREV | WF_F_DRIVE));
-  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD));
+  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD | WF_G_SPIN));
 }
 
 /* The smallest echo whose range (floor((10 echo + c/2) / c)) is >= mm:
@@ -750,6 +756,7 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   s->echo_gate_us = p->gate_mm ? (uint16_t)(wf_echo_for(p->gate_mm + 1u, c) - 1u) : 0xFFFFu;
   s->echo_guard_us = p->front_guard_mm ? wf_echo_for(p->front_guard_mm, c) : 0u;
   s->echo_side_us = p->side_guard_mm ? wf_echo_for(p->side_guard_mm, c) : 0u;
+  s->echo_spin_us = p->align_spin_mm ? wf_echo_for(p->align_spin_mm, c) : 0u;
   s->mm_recip = c >= 11u ? (uint16_t)wf_udiv(655360UL, c) : 0u; /* < 2^16 */
   s->leave_az_ddeg =
       wf_angle_add(p->target_az_ddeg, p->wall_side == WF_SIDE_RIGHT ? 900 : -900);
@@ -980,9 +987,11 @@ static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
   wf_drive(s, p, u, v2, (uint8_t)(step | WF_CENTRE), out);
 }
 
-/* A hit (Eq. 6): count it, remember H and |T - H|^2 (point goal). 0 when
- * max_hits is exceeded (then out is the safe stop). */
-static int wf_hit(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g,
+/* A hit (Eq. 6): count it, remember H and |T - H|^2 (point goal), and
+ * whether the nearer forward echo was within align_spin_mm (ahead, from
+ * wf_obstacle_ahead: Step 2 then turns on the spot). 0 when max_hits is
+ * exceeded (then out is the safe stop). */
+static int wf_hit(wf_state_t *s, const wf_params_t *p, uint8_t ahead, const wf_goal_t *g,
                   wf_output_t *out) {
   if (s->hits < 255u) ++s->hits;
   if (p->max_hits && s->hits > p->max_hits) { /* bounded: safe stop */
@@ -997,6 +1006,7 @@ static int wf_hit(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g,
     s->hit_y_mm = g->y_mm;
   }
   wf_enter(s, WF_STEP_ALIGN);
+  s->flags2 = (uint8_t)(s->flags2 | (ahead & WF_G_SPIN));
   out->events |= WF_EVENT_HIT;
   wf_stop_in_step(WF_STEP_ALIGN, out); /* Eq. 6: MR => Stop */
   return 1;
@@ -1043,8 +1053,9 @@ static void wf_drive_to_target(wf_state_t *s, const wf_params_t *p,
  * turns away from it and follows it), else toward the target. */
 static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                   const wf_goal_t *g, uint8_t step, wf_output_t *out) {
-  if (wf_obstacle_ahead(s, in) || wf_side_close(s, p, in, 0)) {
-    wf_hit(s, p, g, out);
+  uint8_t ahead = wf_obstacle_ahead(s, in);
+  if (ahead || wf_side_close(s, p, in, 0)) {
+    wf_hit(s, p, ahead, g, out);
   } else if (WF_IS_POINT(p)) {
     wf_approach(s, p, in, g, step, out);
   } else {
@@ -1053,11 +1064,12 @@ static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
 }
 
 /* Step 2's turn (Table 1: v1 = step2_v1, v2 = step2_v2 away from the
- * obstacle), or, with an edge close ahead (front guard), the same turn on the
- * spot at turn_v2. */
+ * obstacle), or, with an edge close ahead (front guard) or after a hit
+ * within align_spin_mm, the same turn on the spot at turn_v2. */
 static void wf_turn_away(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                          int32_t v1, uint8_t step, wf_output_t *out) {
-  if (p->front_guard_mm && wf_front_close(s, in))
+  if ((p->front_guard_mm && wf_front_close(s, in)) ||
+      ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg))
     wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s, (uint8_t)(step | WF_CENTRE),
              out);
   else
@@ -1313,6 +1325,7 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
                           int16_t daz, const wf_goal_t *g, wf_output_t *out) {
   if (!(s->flags & WF_F_DRIVE)) {
     uint16_t goal = WF_IS_POINT(p) ? wf_goal_bearing(g) : p->target_az_ddeg;
+    uint8_t ahead;
     s->turned_ddeg = wf_add_turn(s->turned_ddeg, daz);
     if (wf_heading_reached(s, p, in->azimuth_ddeg, goal)) {
       s->flags |= WF_F_DRIVE;
@@ -1320,8 +1333,8 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
       wf_enter(s, WF_STEP_STOPPED);
       wf_output_stop(out);
       return;
-    } else if (p->front_guard_mm && p->goal == WF_GOAL_AREA && wf_obstacle_ahead(s, in)) {
-      wf_hit(s, p, g, out);
+    } else if (p->front_guard_mm && p->goal == WF_GOAL_AREA && (ahead = wf_obstacle_ahead(s, in))) {
+      wf_hit(s, p, ahead, g, out);
       return;
     } else if (p->leave_spin) {
       wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,

@@ -506,6 +506,11 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "and rotates 90 degrees), so that its radius does not carry the robot past a target "
         "area just beside the leave point; false: Step 2's forward arc at step2_v1 / "
         "step2_v2");
+  t.add("align_spin", &C::align_spin, number("m", closed(0.0, 4.0)),
+        "Step 2 after a hit whose nearer forward echo (U1/U2) was closer than this (a vertex "
+        "or an edge heard late, off the beams' axes): turn on the spot at turn_v2 instead of "
+        "the forward arc, whose radius would carry the body into the face beside the vertex; "
+        "0: off (the paper's arc at step2_v1 / step2_v2)");
   t.rule("gate_margin < 0 or safe_D + gate_margin <= 4 m (the core's gate in uint16 mm)",
          [](const Checker& c, const std::string& k, const ControllerConfig& cc) {
            if (cc.gate_margin >= 0.0 && !(cc.safe_D + cc.gate_margin <= 4.0))

@@ -350,6 +350,38 @@ TEST_F(Beyond, Step4TurnsOnTheSpotWithLeaveSpin) {
   }
 }
 
+// Step 2 after a hit by one beam at 9 cm (a vertex heard late, inside the
+// front guard): with align_spin the turn is on the spot at turn_v2 until
+// guard_turn_ddeg of turning, then Step 2's forward arc; with align_spin 0
+// (the paper) the arc from the first tick. A hit at Eq. 6's distance
+// (both beams at 24 cm) keeps the arc either way.
+TEST_F(Beyond, Step2SpinsAfterAHitWithinAlignSpin) {
+  for (uint16_t spin : {uint16_t{WF_DEFAULT_ALIGN_SPIN_MM}, uint16_t{0}}) {
+    p.align_spin_mm = spin;
+    init();
+    ASSERT_EQ(step(input(0, cm(9))).step, WF_STEP_ALIGN);
+    uint16_t az = 0;
+    wf_output_t o{};
+    int spun = 0;
+    for (int k = 0; k < 60 && s.step == WF_STEP_ALIGN; ++k) {  // U1/U2 silent now
+      o = step(input(az));
+      if (o.v1_mrad_s == 0) {
+        ++spun;
+        EXPECT_EQ(o.v2_mrad_s, p.turn_v2_mrad_s);
+      } else {
+        EXPECT_EQ(o.v1_mrad_s, p.step2_v1_mrad_s);
+        EXPECT_GE(s.turned_ddeg, spin ? p.guard_turn_ddeg : 0u);
+      }
+      az = static_cast<uint16_t>((az + 3600 - 20) % 3600);  // 2 deg a tick, left
+    }
+    // turned 0, 20, .., 440 ddeg: 23 ticks on the spot
+    EXPECT_EQ(spun, spin ? (p.guard_turn_ddeg + 19) / 20 : 0) << spin;
+  }
+  init();
+  ASSERT_EQ(step(input(0, cm(24), cm(24))).step, WF_STEP_ALIGN);
+  EXPECT_EQ(step(input(0)).v1_mrad_s, p.step2_v1_mrad_s);
+}
+
 // The line goal: the area goal's target heading (north), the pose from the
 // encoders; Step 3 ends where the line from H north is crossed again
 // farther on, not at the paper's leave heading.

@@ -282,6 +282,7 @@ uint8_t hil_pack_params(const wf_params_t *prm, const hil_link_params_t *link,
       p = put_u8(p, prm->loop_leave);
       p = put_u16(p, prm->side_guard_mm);
       p = put_u8(p, prm->leave_spin);
+      p = put_u16(p, prm->align_spin_mm);
       break;
     case HIL_PARAMS_LINK:
       if (link == NULL) {
@@ -590,6 +591,7 @@ static void unpack_ext(const uint8_t *p, wf_params_t *prm) {
   prm->loop_leave = p[27];
   prm->side_guard_mm = get_u16(p + 28);
   prm->leave_spin = p[30];
+  prm->align_spin_mm = get_u16(p + 31);
 }
 
 static int unpack_link(const uint8_t *p, hil_link_params_t *link) {

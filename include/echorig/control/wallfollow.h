@@ -156,6 +156,13 @@ typedef struct {
                                  past a target area beside the leave point;
                                  0 = Step 2's forward arc (step2_v1,
                                  step2_v2) */
+  uint16_t align_spin_mm;     /* Step 2 after a hit whose nearer forward
+                                 echo was closer than this (a vertex or an
+                                 edge heard late, off the beams' axes):
+                                 turn on the spot at turn_v2 instead of
+                                 the forward arc, whose radius would carry
+                                 the body into the face beside the vertex;
+                                 0..4000, 0 = off (paper: the arc) */
 } wf_params_t;
 
 /* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
@@ -274,6 +281,7 @@ typedef struct {
 #define WF_DEFAULT_LOOP_LEAVE 1u
 #define WF_DEFAULT_SIDE_GUARD_MM 70u
 #define WF_DEFAULT_LEAVE_SPIN 0u
+#define WF_DEFAULT_ALIGN_SPIN_MM 150u
 
 /* The core's memory between ticks. Opaque in spirit: only wf_* touch it.
  * Fixed size (no padding, host and AVR), no pointers. The first block is
@@ -315,8 +323,9 @@ typedef struct {
   int16_t loop_ddeg;         /* Step 3: net turn so far, counted while
                                 within +-360 deg (pose goals' loop_leave) */
   uint16_t echo_side_us;     /* echo < this <=> range < side_guard_mm (0 off) */
-  uint8_t spare[2];          /* keeps the struct free of padding (the
-                                equivalence tests compare every byte) */
+  uint16_t echo_spin_us;     /* echo < this <=> range < align_spin_mm (0 off);
+                                it also keeps the struct free of padding
+                                (the equivalence tests compare every byte) */
 } wf_state_t;
 
 /* The paper's parameters (Table 1, section 5) and this project's defaults

@@ -325,6 +325,7 @@ void wf_params_default(wf_params_t *p) {
   p->loop_leave = WF_DEFAULT_LOOP_LEAVE;
   p->side_guard_mm = WF_DEFAULT_SIDE_GUARD_MM;
   p->leave_spin = WF_DEFAULT_LEAVE_SPIN;
+  p->align_spin_mm = WF_DEFAULT_ALIGN_SPIN_MM;
 }
 
 /* ------------------------------------------------------------ checks */
@@ -343,7 +344,8 @@ static int wf_speed_ok(int16_t v, int16_t lo) { return v >= lo && v <= 10000; }
 
 static int wf_extra_check(const wf_params_t *p) {
   if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u ||
-      p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u /* (later behaviour) */)
+      p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u /* (later behaviour) */ ||
+      p->align_spin_mm > 4000u /* (later behaviour) */)
     return WF_EPARAM_DISTANCE;
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
   if (p->goal != WF_GOAL_AREA && (p->goal != WF_GOAL_POINT || !WF_POINT_GOAL))
@@ -559,6 +561,7 @@ static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
 #define WF_G_SIDE_POS 0x04u /* ... to the side where (P-H) x (T-H) > 0 */
 #define WF_G_SCAN_R 0x08u   /* (later behaviour) the scan swings right */
 #define WF_G_BLIND_HOLD 0x10u /* (later behaviour) guard heard in a blind turn */
+#define WF_G_SPIN 0x20u       /* (later behaviour) Step 2 after a hit within align_spin */
 
 static void wf_enter(wf_state_t *s, uint8_t step) {
   s->step = step;
@@ -572,7 +575,7 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
   s->guard_left_ddeg = 0; /* (later behaviour) */
   s->loop_ddeg = 0;
   s->flags = (uint8_t)(s->flags & ~(WF_F_E_PREV | WF_F_DRIVE));
-  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD));
+  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD | WF_G_SPIN));
 }
 
 /* The smallest echo whose range (floor((10 echo + c/2) / c)) is >= mm:
@@ -595,6 +598,7 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   s->echo_gate_us = p->gate_mm ? (uint16_t)(wf_echo_for(p->gate_mm + 1u, c) - 1u) : 0xFFFFu;
   s->echo_guard_us = p->front_guard_mm ? wf_echo_for(p->front_guard_mm, c) : 0u;
   s->echo_side_us = p->side_guard_mm ? wf_echo_for(p->side_guard_mm, c) : 0u; /* (later) */
+  s->echo_spin_us = p->align_spin_mm ? wf_echo_for(p->align_spin_mm, c) : 0u; /* (later) */
   s->mm_recip = c >= 11u ? (uint16_t)(655360UL / c) : 0u;
   s->leave_az_ddeg =
       wf_angle_add(p->target_az_ddeg, p->wall_side == WF_SIDE_RIGHT ? 900 : -900);
@@ -753,7 +757,12 @@ static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
 
 /* A hit (Eq. 6): count it, remember H and |T - H|^2 (point goal). 0 when
  * max_hits is exceeded (then out is the safe stop). */
-static int wf_hit(wf_state_t *s, const wf_params_t *p, wf_output_t *out) {
+static int wf_hit(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, int ahead,
+                  wf_output_t *out) {
+  /* (later behaviour) the nearer forward range of a hit by U1/U2, for
+   * align_spin */
+  uint16_t r1 = wf_range_mm(s, p, in->echo_us[WF_U1]), r2 = wf_range_mm(s, p, in->echo_us[WF_U2]);
+  uint16_t near = r1 < r2 ? r1 : r2;
   if (s->hits < 255u) ++s->hits;
   if (p->max_hits && s->hits > p->max_hits) { /* bounded: safe stop */
     wf_enter(s, WF_STEP_STOPPED);
@@ -768,6 +777,8 @@ static int wf_hit(wf_state_t *s, const wf_params_t *p, wf_output_t *out) {
     s->hit_y_mm = wf_q10_mm(s->y_q10);
   }
   wf_enter(s, WF_STEP_ALIGN);
+  if (ahead && p->align_spin_mm && near != WF_NONE16 && near < p->align_spin_mm)
+    s->flags2 |= WF_G_SPIN;
   out->events |= WF_EVENT_HIT;
   wf_stop_in_step(WF_STEP_ALIGN, out); /* Eq. 6: MR => Stop */
   return 1;
@@ -814,8 +825,9 @@ static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, int
                   int16_t dy, uint32_t d2, uint8_t step, wf_output_t *out) {
   /* (later behaviour: the side guard, a face close beside on the wall side) */
   uint16_t wall = in->echo_us[p->wall_side == WF_SIDE_RIGHT ? WF_U3 : WF_U4];
-  if (wf_obstacle_ahead(s, in) || wall < s->echo_side_us) {
-    wf_hit(s, p, out);
+  int ahead = wf_obstacle_ahead(s, in);
+  if (ahead || wall < s->echo_side_us) {
+    wf_hit(s, p, in, ahead, out);
   } else if (WF_IS_POINT(p)) {
     wf_approach(s, p, in, dx, dy, d2, step, out);
   } else {
@@ -828,7 +840,10 @@ static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, int
  * spot at turn_v2. */
 static void wf_turn_away(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                          int32_t v1, uint8_t step, wf_output_t *out) {
-  if (p->front_guard_mm && wf_front_close(s, in))
+  /* (later behaviour) after a hit within align_spin: on the spot for the
+   * first guard_turn of the turn too */
+  if ((p->front_guard_mm && wf_front_close(s, in)) ||
+      ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg))
     wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s, (uint8_t)(step | WF_CENTRE),
              out);
   else
@@ -1034,7 +1049,7 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
       wf_output_stop(out);
       return;
     } else if (p->front_guard_mm && !WF_IS_POINT(p) && wf_obstacle_ahead(s, in)) {
-      wf_hit(s, p, out); /* (later behaviour, as in the core) */
+      wf_hit(s, p, in, 1, out); /* (later behaviour, as in the core) */
       return;
     } else if (p->leave_spin) { /* (later behaviour, as in the core) */
       wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
