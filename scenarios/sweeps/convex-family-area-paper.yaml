@@ -2,7 +2,7 @@
 # paper's own rule: every controller parameter beyond the paper at the value
 # that gives the paper's behaviour back (docs/paper-reproduction.md, "Beyond
 # the paper"): no range gate, no Step 2 fallback, no front guard, no scan, no blind
-# arc, the safe stop when Step 3 loses the wall, no bound
+# arc, the safe stop when Step 3 loses the wall, Step 2 always on its arc, no bound
 # on the hits. What those parameters buy on the family.
 #   echorig sweep scenarios/sweeps/convex-family-area-paper.yaml --jobs 2
 name: convex-family-area-paper
@@ -24,6 +24,7 @@ set:
   controller.guard_turn_deg: 0
   controller.side_guard: 0
   controller.leave_spin: false
+  controller.align_spin: 0
 families:
   - name: open
     generate:
