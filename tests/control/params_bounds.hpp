@@ -77,6 +77,7 @@ inline std::vector<FieldBound> field_bounds() {
       ECHORIG_BOUND(front_guard_mm, 0, 4000, WF_EPARAM_DISTANCE, false, false),
       ECHORIG_BOUND(blind_arc_mm, 0, 1000, WF_EPARAM_DISTANCE, false, false),
       ECHORIG_BOUND(side_guard_mm, 0, 4000, WF_EPARAM_DISTANCE, false, false),
+      ECHORIG_BOUND(align_spin_mm, 0, 4000, WF_EPARAM_DISTANCE, false, false),
       ECHORIG_BOUND(blind_v2_mrad_s, 0, 10000, WF_EPARAM_SPEED, false, false),
       ECHORIG_BOUND(turn_v2_mrad_s, 1, 10000, WF_EPARAM_SPEED, false, false),
       ECHORIG_BOUND(tolerance_mm, 1, 2000, WF_EPARAM_GOAL, true, true),

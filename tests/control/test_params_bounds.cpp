@@ -14,7 +14,8 @@
 namespace {
 
 // The check as a compare chain per field (oracle), as it was before the
-// table; WF_POINT_GOAL = 1 as in the host core.
+// table (with align_spin_mm, checked since); WF_POINT_GOAL = 1 as in the
+// host core.
 int chain_curve_ok(const wf_curve_t* c) {
   if (c->n < 2 || c->n > WF_CURVE_MAX) return 0;
   for (int i = 0; i < c->n; ++i) {
@@ -28,7 +29,7 @@ bool speed_ok(int16_t v, int16_t lo) { return v >= lo && v <= 10000; }
 
 int chain_extra_check(const wf_params_t* p) {
   if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u ||
-      p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u)
+      p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u || p->align_spin_mm > 4000u)
     return WF_EPARAM_DISTANCE;
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
   if (p->goal > WF_GOAL_LINE) return WF_EPARAM_GOAL;
