@@ -28,6 +28,14 @@ static int elapsed(const fw_app_t *a, const uint32_t *since, uint32_t d) {
   return a->now_us - *since >= d;
 }
 
+/* *t = this pass's clock read; out of line like elapsed. */
+#if defined(__GNUC__)
+__attribute__((noinline, noclone))
+#endif
+static void stamp(const fw_app_t *a, uint32_t *t) {
+  *t = a->now_us;
+}
+
 uint32_t fw_app_stale_timeout_us(const fw_app_t *a) {
   return (uint32_t)a->period_ms * a->stale_periods * (uint32_t)1000u;
 }
@@ -76,7 +84,7 @@ static void send_boot(fw_app_t *a) {
   b.stale_timeout_ms = t > 0xFFFFu ? 0xFFFFu : (uint16_t)t;
   b.uptime_ms = a->up_ms;
   send_body(a, HIL_T_BOOT, body, hil_pack_boot(&b, body));
-  a->last_boot_us = a->now_us;
+  stamp(a, &a->last_boot_us);
 }
 
 static void send_status(fw_app_t *a) {
@@ -85,7 +93,7 @@ static void send_status(fw_app_t *a) {
   a->st.step = a->wf.step;
   a->st.flags = (uint8_t)((a->st.flags & HIL_FLAG_PARAMS_SET) | app_flags(a));
   send_body(a, HIL_T_STATUS, body, hil_pack_status(&a->st, body));
-  a->last_status_us = a->now_us;
+  stamp(a, &a->last_status_us);
 }
 
 static void send_error(fw_app_t *a, uint8_t code, uint8_t detail) {
@@ -146,7 +154,7 @@ static void apply_servos(fw_app_t *a) {
 }
 
 static void data_arrived(fw_app_t *a) {
-  a->last_data_us = a->now_us;
+  stamp(a, &a->last_data_us);
   a->ever_data = 1;
   a->stale = 0;
 }
@@ -415,7 +423,7 @@ void fw_app_init(fw_app_t *a, uint8_t board_kind) {
   a->overruns_seen = board_serial_overruns();
   a->now_us = board_micros();
   a->prev_us = a->now_us;
-  a->last_status_us = a->now_us;
+  stamp(a, &a->last_status_us);
   /* the first HELLO is answered at once */
   a->last_hello_us = (uint32_t)(a->now_us - (uint32_t)FW_HELLO_MIN_INTERVAL_US);
 #if ECHORIG_FW_ROBOT
@@ -451,7 +459,7 @@ void fw_app_poll(fw_app_t *a) {
   if (a->hello_pending ? elapsed(a, &a->last_hello_us, FW_HELLO_MIN_INTERVAL_US)
                        : (!(a->st.flags & HIL_FLAG_PARAMS_SET) &&
                           elapsed(a, &a->last_boot_us, FW_BOOT_REPEAT_US))) {
-    if (a->hello_pending) a->last_hello_us = a->now_us;
+    if (a->hello_pending) stamp(a, &a->last_hello_us);
     a->hello_pending = 0;
     send_boot(a);
   }
