@@ -503,46 +503,65 @@ void wf_output_stop(wf_output_t *out) {
   out->v2_mrad_s = 0;
 }
 
-/* floor(n / d) for a quotient q <= m < 256 (n < 256 d) and d <= 32768:
- * the restoring division of wf_udiv on a 16-bit remainder that stays below
- * d (so its shift never carries out); the leading zero bits of m are
- * quotient bits 0, shifted in without a compare. */
-static uint8_t wf_udiv8(uint32_t n, uint16_t d, uint8_t m) {
-  uint16_t r = (uint16_t)(n >> 8); /* < d */
-  uint8_t b = (uint8_t)n, k = 8;
-  if (m == 0u) return 0;
-  while (!(m & 0x80u)) {
-    m = (uint8_t)(m << 1);
-    r = (uint16_t)(r << 1);
-    if (b & 0x80u) r |= 1u;
-    b = (uint8_t)(b << 1);
-    --k;
-  }
-  do {
-    r = (uint16_t)(r << 1);
-    if (b & 0x80u) r |= 1u;
-    b = (uint8_t)(b << 1);
-    if (r >= d) {
-      r = (uint16_t)(r - d);
-      b |= 1u;
-    }
-  } while (--k);
-  return b;
+/* x saturated to int16 (the high word is the sign extension of the low
+ * one <=> x + 32768 fits 16 bits). */
+static int16_t wf_sat16(int32_t x) {
+  if ((uint16_t)((uint32_t)(x + 32768) >> 16) == 0u) return (int16_t)x;
+  return x < 0 ? (int16_t)-32768 : (int16_t)32767;
 }
 
-/* Inverse servo curve: wheel speed (mrad/s, saturated to int16 first) ->
- * pulse (us), linear between knots, clamped at the ends (the servo's
- * saturation). */
-static uint16_t wf_curve_pulse(const wf_curve_t *c, int32_t w32) {
+/* The slope of a curve segment for wf_seg_quot: floor(dp * 2^16 / den)
+ * when dp < den <= WF_SLOPE_DEN_MAX, else 0 (divide). */
+#define WF_SLOPE_DEN_MAX 21845u /* a < 2^15 and 2 den fit 16 bits */
+static uint16_t wf_seg_slope(uint16_t den, uint16_t dp) {
+  if (dp >= den || den > WF_SLOPE_DEN_MAX) return 0;
+  return (uint16_t)wf_udiv((uint32_t)dp << 16, den); /* < 2^16: dp < den */
+}
+
+/* floor((a dp + den / 2) / den), the curve segment's rounded offset, for
+ * a < den (the plain division it replaces). With the segment's slope
+ * S = floor(dp 2^16 / den) (nonzero: dp < den <= WF_SLOPE_DEN_MAX) no
+ * division runs: x = a dp / den exceeds a S / 2^16 by less than
+ * a / 2^16 < 1/2, so the estimate floor(a S / 2^16) is above x - 3/2 and
+ * the quotient at most x + 1/2: at most 1 below it. The remainder
+ * a dp + den/2 - estimate den is then below 2 den < 65536, exact in
+ * 16-bit arithmetic (mod 2^16), and one subtraction finishes it. S = 0 (no slope: a wide segment, a steep one,
+ * dp = 0, or a state not made by wf_init) divides.
+ * Not inlined: its caller then keeps only the end knot's pulse across it
+ * (fewer registers saved on every call). */
+WF_NOINLINE static uint16_t wf_seg_quot(uint16_t a, uint16_t den, uint16_t dp, uint16_t slope) {
+  uint16_t q, rem;
+  uint32_t n;
+  if (slope) { /* one correction, no loop: a slope of other params ends too */
+    q = (uint16_t)(wf_mul16(a, slope) >> 16);
+    rem = (uint16_t)((uint16_t)((unsigned)a * dp) + (uint16_t)(den >> 1) -
+                     (uint16_t)((unsigned)q * den));
+    return rem >= den ? (uint16_t)(q + 1u) : q;
+  }
+  n = wf_mul16(a, dp) + (den >> 1);
+  return (uint16_t)wf_udiv(n, den);
+}
+
+/* Every segment's slope of curve c (wf_init), 0 beyond its knots. */
+static void wf_curve_slopes(const wf_curve_t *c, uint16_t *slope) {
+  const int16_t *k = c->wheel_mrad_s, *end = k + c->n - 1;
+  const uint16_t *pp = c->pulse_us;
+  for (; k < end; ++k, ++pp) {
+    uint16_t dp = (uint16_t)(pp[1] >= pp[0] ? pp[1] - pp[0] : pp[0] - pp[1]);
+    *slope++ = wf_seg_slope((uint16_t)((uint16_t)k[1] - (uint16_t)k[0]), dp);
+  }
+}
+
+/* Inverse servo curve: wheel speed (mrad/s) -> pulse (us), linear between
+ * knots, clamped at the ends (the servo's saturation). w: the speed
+ * saturated to int16 (wf_sat16; the end knots are int16, so the
+ * saturation changes no pulse). Not inlined: a repeated speed
+ * (wf_memo_pulse) then saves none of its registers. */
+WF_NOINLINE static uint16_t wf_curve_pulse(const wf_curve_t *c, const uint16_t *slope, int16_t w) {
   const int16_t *k = c->wheel_mrad_s, *kk;
   const uint16_t *pp;
   uint8_t hi = (uint8_t)(c->n - 1u), mid;
-  int16_t w;
   uint16_t p0, p1, a, den, dp, q;
-  uint32_t n;
-  /* outside int16: beyond the end knots (which are int16) */
-  if ((uint16_t)((uint32_t)(w32 + 32768) >> 16) != 0u) return c->pulse_us[w32 < 0 ? 0 : hi];
-  w = (int16_t)w32;
   if (w <= k[0]) return c->pulse_us[0];
   if (w >= k[hi]) return c->pulse_us[hi];
   /* k[0] < w < k[hi]: the knot pair around w, kk[-1] <= w < kk[0] (the
@@ -562,8 +581,7 @@ static uint16_t wf_curve_pulse(const wf_curve_t *c, int32_t w32) {
   a = (uint16_t)((uint16_t)w - (uint16_t)kk[-1]);
   den = (uint16_t)((uint16_t)kk[0] - (uint16_t)kk[-1]);
   dp = (uint16_t)(p1 >= p0 ? p1 - p0 : p0 - p1);
-  n = wf_mul16(a, dp) + (den >> 1);
-  q = dp < 256u && den <= 0x8000u ? wf_udiv8(n, den, (uint8_t)dp) : (uint16_t)wf_udiv(n, den);
+  q = wf_seg_quot(a, den, dp, slope[kk - k - 1]);
   return (uint16_t)(p1 >= p0 ? p0 + q : p0 - q);
 }
 
@@ -595,7 +613,17 @@ static uint32_t wf_wheel_term(const wf_state_t *s, const wf_params_t *p, uint16_
  * share the turn (left = v1 - (b/r) v2, right = v1 + (b/r) v2): v1 = 0
  * turns on the spot. */
 #define WF_CENTRE 0x80u
-static void wf_drive(const wf_state_t *s, const wf_params_t *p, int32_t v1, int32_t v2,
+/* wf_curve_pulse of curve side (0 left, 1 right), or its last result for
+ * the same speed (a wheel often keeps its speed from tick to tick: Step
+ * 3's outer wheel, the turns). A pulse is never 0 (wf_params_check), so 0
+ * is "none" (wf_init clears it); the memo holds for the curves of wf_init. */
+static uint16_t wf_memo_pulse(wf_state_t *s, const wf_curve_t *c, uint8_t side, int16_t w) {
+  if (s->memo_pulse[side] && s->memo_w[side] == w) return s->memo_pulse[side];
+  s->memo_w[side] = w;
+  return s->memo_pulse[side] = wf_curve_pulse(c, s->slope_q16[side], w);
+}
+
+static void wf_drive(wf_state_t *s, const wf_params_t *p, int32_t v1, int32_t v2,
                      uint8_t step, wf_output_t *out) {
   int32_t other, left, right;
   if (v1 < -10000) v1 = -10000; /* inline: a call passes three int32 */
@@ -614,8 +642,8 @@ static void wf_drive(const wf_state_t *s, const wf_params_t *p, int32_t v1, int3
   } else {
     left -= other;
   }
-  out->left_pulse_us = wf_curve_pulse(&p->left, left);
-  out->right_pulse_us = wf_curve_pulse(&p->right, right);
+  out->left_pulse_us = wf_memo_pulse(s, &p->left, 0, wf_sat16(left));
+  out->right_pulse_us = wf_memo_pulse(s, &p->right, 1, wf_sat16(right));
   out->step = (uint8_t)(step & ~WF_CENTRE);
   out->v1_mrad_s = (int16_t)v1;
   out->v2_mrad_s = (int16_t)v2;
@@ -765,6 +793,8 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   }
   k = wf_udiv((uint32_t)p->half_track_um << 13, p->wheel_radius_um); /* 4096 * 2b / r */
   s->k2br_q12 = k < 26000u ? (uint16_t)k : 0u; /* then the quotient < 2^16 */
+  wf_curve_slopes(&p->left, s->slope_q16[0]);
+  wf_curve_slopes(&p->right, s->slope_q16[1]);
 }
 
 void wf_init(wf_state_t *s, const wf_params_t *p) {
@@ -792,13 +822,19 @@ static uint16_t wf_add_turn(uint16_t acc, int16_t d) {
 }
 
 /* Heading reached or crossed: |az - goal| <= window, or the signed
- * difference changed sign between two ticks through 0 (not through 180). */
+ * difference changed sign between two ticks through 0 (not through 180).
+ * daz: wf_step's az - prev_az (wf_angle_diff). The previous difference
+ * prev_az - goal is now - daz wrapped once into (-1800, 1800]: both
+ * wf_angle_diff results lie there and agree with the true differences
+ * mod 3600, so it equals wf_angle_diff(prev_az, goal) without a call. */
 static int wf_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_t az,
-                              uint16_t goal) {
+                              int16_t daz, uint16_t goal) {
   int16_t now = wf_angle_diff(az, goal), prev;
   if ((uint16_t)(now < 0 ? -now : now) <= p->leave_window_ddeg) return 1;
   if (!(s->flags & WF_F_PREV_AZ) || s->ticks_in_step == 0) return 0;
-  prev = wf_angle_diff(s->prev_az_ddeg, goal);
+  prev = (int16_t)(now - daz); /* (-3600, 3600) */
+  if (prev > 1800) prev = (int16_t)(prev - 3600);
+  if (prev <= -1800) prev = (int16_t)(prev + 3600);
   if ((prev < 0 && now > 0) || (prev > 0 && now < 0))
     return (prev < 0 ? -prev : prev) + (now < 0 ? -now : now) < 1800;
   return 0;
@@ -1055,7 +1091,7 @@ static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
 /* Step 2's turn (Table 1: v1 = step2_v1, v2 = step2_v2 away from the
  * obstacle), or, with an edge close ahead (front guard), the same turn on the
  * spot at turn_v2. */
-static void wf_turn_away(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+static void wf_turn_away(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                          int32_t v1, uint8_t step, wf_output_t *out) {
   if (p->front_guard_mm && wf_front_close(s, in))
     wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s, (uint8_t)(step | WF_CENTRE),
@@ -1120,7 +1156,7 @@ static int wf_loop_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
     s->loop_ddeg = (int16_t)(s->loop_ddeg + daz);
     if (s->loop_ddeg < 3600 && s->loop_ddeg > -3600) return 0;
   }
-  return wf_heading_reached(s, p, in->azimuth_ddeg,
+  return wf_heading_reached(s, p, in->azimuth_ddeg, daz,
                             wf_angle_add(wf_goal_bearing(g),
                                          p->wall_side == WF_SIDE_RIGHT ? 900 : -900));
 }
@@ -1130,7 +1166,7 @@ static int wf_loop_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
 static int wf_follow_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           int16_t daz, const wf_goal_t *g) {
   if (WF_HAS_POSE(p)) return wf_line_met(s, p, g) || (p->loop_leave && wf_loop_done(s, p, in, daz, g));
-  return wf_heading_reached(s, p, in->azimuth_ddeg, s->leave_az_ddeg);
+  return wf_heading_reached(s, p, in->azimuth_ddeg, daz, s->leave_az_ddeg);
 }
 
 /* Step 3 lost the wall (both side sonars silent for a whole turn or
@@ -1314,7 +1350,7 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
   if (!(s->flags & WF_F_DRIVE)) {
     uint16_t goal = WF_IS_POINT(p) ? wf_goal_bearing(g) : p->target_az_ddeg;
     s->turned_ddeg = wf_add_turn(s->turned_ddeg, daz);
-    if (wf_heading_reached(s, p, in->azimuth_ddeg, goal)) {
+    if (wf_heading_reached(s, p, in->azimuth_ddeg, daz, goal)) {
       s->flags |= WF_F_DRIVE;
     } else if (s->turned_ddeg > WF_ALIGN_MAX_TURN_DDEG) {
       wf_enter(s, WF_STEP_STOPPED);

@@ -13,6 +13,17 @@
 uint16_t wf_arith_echo_for(uint32_t mm, uint16_t c) { return wf_echo_for(mm, c); }
 uint32_t wf_arith_udiv(uint32_t n, uint16_t d) { return wf_udiv(n, d); }
 uint32_t wf_arith_pd_mag(uint16_t k, uint16_t ax) { return wf_pd_mag(k, ax); }
+uint16_t wf_arith_seg_slope(uint16_t den, uint16_t dp) { return wf_seg_slope(den, dp); }
+uint16_t wf_arith_seg_quot(uint16_t a, uint16_t den, uint16_t dp, uint16_t slope) {
+  return wf_seg_quot(a, den, dp, slope);
+}
+uint16_t wf_arith_curve_pulse(const wf_curve_t *c, const uint16_t *slope, int16_t w) {
+  return wf_curve_pulse(c, slope, w);
+}
+int wf_arith_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_t az, int16_t daz,
+                             uint16_t goal) {
+  return wf_heading_reached(s, p, az, daz, goal);
+}
 int16_t wf_arith_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t lim) {
   return wf_blind_arc(s, p, lim);
 }

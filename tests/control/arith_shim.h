@@ -10,9 +10,15 @@ extern "C" {
 
 void wf_arith_params_default(wf_params_t *p);
 void wf_arith_init(wf_state_t *s, const wf_params_t *p);
+int wf_arith_params_check(const wf_params_t *p);
 uint16_t wf_arith_echo_for(uint32_t mm, uint16_t c);
 uint32_t wf_arith_udiv(uint32_t n, uint16_t d);
 uint32_t wf_arith_pd_mag(uint16_t k, uint16_t ax);
+uint16_t wf_arith_seg_slope(uint16_t den, uint16_t dp);
+uint16_t wf_arith_seg_quot(uint16_t a, uint16_t den, uint16_t dp, uint16_t slope);
+uint16_t wf_arith_curve_pulse(const wf_curve_t *c, const uint16_t *slope, int16_t w);
+int wf_arith_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_t az, int16_t daz,
+                             uint16_t goal);
 int16_t wf_arith_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t lim);
 void wf_arith_sincos(uint16_t az, int16_t *east, int16_t *north);
 int16_t wf_arith_q10_mm(int32_t x);

@@ -2,7 +2,10 @@
 // replaced (kept here as oracles): the defaults image in program memory
 // against the field-by-field defaults, wf_init's divisions through
 // wf_udiv's short path against the plain divisions, Eq. 8's term with its
-// 16-bit path against the two partial products, the dead reckoning's
+// 16-bit path against the two partial products, the servo curve's
+// segment offset by its slope against the rounded division, the heading
+// test's previous difference from the tick's turn against its own
+// difference, the dead reckoning's
 // position and travel against their plain forms, the sine and arctangent
 // tables against their knots and the true functions, Step 3's blind arc
 // against its plain quotient, over the whole valid
@@ -198,6 +201,147 @@ TEST(WallfollowArith, InitDerivesTheOracleValues) {
     EXPECT_EQ(c >= 11u ? static_cast<uint16_t>(655360u / c) : 0u, s.mm_recip);
     const uint32_t k = (static_cast<uint32_t>(p.half_track_um) << 13) / p.wheel_radius_um;
     ASSERT_EQ(k < 26000u ? k : 0u, s.k2br_q12) << p.half_track_um << " " << p.wheel_radius_um;
+    // the servo curves' slopes (the default curves; 0 beyond the knots)
+    for (int side = 0; side < 2; ++side) {
+      const wf_curve_t& cv = side ? p.right : p.left;
+      for (int j = 0; j + 1 < WF_CURVE_MAX; ++j) {
+        const uint32_t den = static_cast<uint16_t>(cv.wheel_mrad_s[j + 1] - cv.wheel_mrad_s[j]);
+        const uint32_t dp = cv.pulse_us[j + 1] >= cv.pulse_us[j]
+                                ? cv.pulse_us[j + 1] - cv.pulse_us[j]
+                                : cv.pulse_us[j] - cv.pulse_us[j + 1];
+        const uint32_t want = j + 1 < cv.n && dp < den && den <= 21845u ? (dp << 16) / den : 0u;
+        ASSERT_EQ(want, s.slope_q16[side][j]) << side << " " << j;
+      }
+    }
+  }
+}
+
+
+// The curve segment's rounded offset floor((a dp + den/2) / den), a < den,
+// through wf_seg_quot with the slope wf_init stores (and with slope 0, the
+// division): every a of every den up to 1024 for edge and random dp, every
+// a of random wider segments up to the slope's limit and beyond it, and
+// random operands everywhere (dp up to 65535: curves changed by hand).
+TEST(WallfollowArith, CurveSegmentOffsetEqualsTheRoundedDivision) {
+  auto plain = [](uint32_t a, uint32_t den, uint32_t dp) {
+    return static_cast<uint16_t>((a * dp + den / 2u) / den);
+  };
+  auto check = [&](uint16_t a, uint16_t den, uint16_t dp) {
+    const uint16_t slope = wf_arith_seg_slope(den, dp);
+    if (dp < den && den <= 21845u)
+      EXPECT_EQ(static_cast<uint16_t>((static_cast<uint32_t>(dp) << 16) / den), slope);
+    else
+      EXPECT_EQ(0u, slope);
+    const uint16_t want = plain(a, den, dp);
+    return want == wf_arith_seg_quot(a, den, dp, slope) && want == wf_arith_seg_quot(a, den, dp, 0);
+  };
+  Rng g(17);
+  for (uint32_t den = 1; den <= 1024; ++den) {
+    const uint32_t dps[] = {0, 1, den / 2, den - 1, den, den + 1, 255, 2000, uni(g, 0, 2000)};
+    for (uint32_t dp : dps)
+      for (uint32_t a = 0; a < den; ++a)
+        ASSERT_TRUE(check(static_cast<uint16_t>(a), static_cast<uint16_t>(den),
+                          static_cast<uint16_t>(dp)))
+            << a << " " << den << " " << dp;
+  }
+  for (int i = 0; i < 300; ++i) {
+    const uint32_t den = i < 8 ? 21842u + static_cast<uint32_t>(i) : uni(g, 1025, 65535);
+    const uint32_t dp = uni(g, 0, 3) == 0 ? den - 1u : uni(g, 0, std::min<uint32_t>(den, 2000));
+    for (uint32_t a = 0; a < den; ++a)
+      ASSERT_TRUE(check(static_cast<uint16_t>(a), static_cast<uint16_t>(den),
+                        static_cast<uint16_t>(dp)))
+          << a << " " << den << " " << dp;
+  }
+  for (int i = 0; i < 3000000; ++i) {
+    const auto den = static_cast<uint16_t>(uni(g, 1, 65535));
+    const auto a = static_cast<uint16_t>(uni(g, 0, den - 1u));
+    const auto dp = static_cast<uint16_t>(uni(g, 0, 1) ? uni(g, 0, 2000) : uni(g, 0, 65535));
+    ASSERT_TRUE(check(a, den, dp)) << a << " " << den << " " << dp;
+  }
+}
+
+// The whole curve with wf_init's slopes against the interpolation as the
+// core did it before (the rounded division per segment), for every int16
+// speed, on the default curves and on random valid ones.
+TEST(WallfollowArith, CurveWithSlopesEqualsTheInterpolation) {
+  auto oracle = [](const wf_curve_t& c, int32_t w) -> uint16_t {
+    if (w <= c.wheel_mrad_s[0]) return c.pulse_us[0];
+    if (w >= c.wheel_mrad_s[c.n - 1]) return c.pulse_us[c.n - 1];
+    int i = 1;
+    while (w >= c.wheel_mrad_s[i]) ++i;
+    const int32_t w0 = c.wheel_mrad_s[i - 1], w1 = c.wheel_mrad_s[i];
+    const int32_t p0 = c.pulse_us[i - 1], p1 = c.pulse_us[i];
+    const int32_t num = (w - w0) * (p1 - p0), den = w1 - w0;
+    const int32_t q = num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den);
+    return static_cast<uint16_t>(p0 + q);
+  };
+  Rng g(19);
+  for (int run = 0; run < 60; ++run) {
+    wf_params_t p;
+    wf_arith_params_default(&p);
+    if (run > 0) {
+      wf_curve_t& c = p.left;
+      c.n = static_cast<uint8_t>(uni(g, 2, WF_CURVE_MAX));
+      const int32_t span = run % 3 == 0 ? 65535 : run % 3 == 1 ? 12000 : 300;
+      int32_t w = -32768 + static_cast<int32_t>(uni(g, 0, static_cast<uint32_t>(65535 - span)));
+      const int32_t step = span / c.n;
+      for (int i = 0; i < c.n; ++i) {
+        c.wheel_mrad_s[i] = static_cast<int16_t>(w);
+        w += static_cast<int32_t>(uni(g, 1, static_cast<uint32_t>(step)));
+        c.pulse_us[i] = static_cast<uint16_t>(uni(g, 500, 2500));
+      }
+      p.right = c;
+    }
+    ASSERT_EQ(WF_OK, wf_arith_params_check(&p)) << run;
+    wf_state_t s;
+    wf_arith_init(&s, &p);
+    for (int side = 0; side < 2; ++side) {
+      const wf_curve_t& c = side ? p.right : p.left;
+      for (int32_t w = -32768; w <= 32767; ++w)
+        ASSERT_EQ(oracle(c, w), wf_arith_curve_pulse(&c, s.slope_q16[side], static_cast<int16_t>(w)))
+            << "run " << run << " side " << side << " w " << w;
+    }
+  }
+}
+
+// wf_heading_reached's previous difference from daz (now - daz wrapped)
+// against the plain one it replaced: the old function, with its second
+// wf_angle_diff of prev_az, for every azimuth step of random goals,
+// windows and previous azimuths (invalid ones too: a state changed by
+// hand), daz as wf_step computes it.
+TEST(WallfollowArith, HeadingReachedEqualsTheTwoDifferences) {
+  auto diff = [](int32_t a, int32_t b) {  // wf_angle_diff's plain form
+    int32_t w = a - b;
+    if (w <= -3600 || w >= 3600) w %= 3600;
+    if (w > 1800) w -= 3600;
+    if (w <= -1800) w += 3600;
+    return w;
+  };
+  constexpr uint8_t kPrevAz = 0x01;  // wallfollow.c's WF_F_PREV_AZ
+  Rng g(29);
+  wf_params_t p;
+  wf_arith_params_default(&p);
+  wf_state_t s;
+  wf_arith_init(&s, &p);
+  for (int i = 0; i < 3000000; ++i) {
+    const auto az = static_cast<uint16_t>(uni(g, 0, 3599));
+    const auto goal = static_cast<uint16_t>(uni(g, 0, 15) == 0 ? uni(g, 0, 65535) : uni(g, 0, 3599));
+    s.prev_az_ddeg = static_cast<uint16_t>(uni(g, 0, 15) == 0 ? uni(g, 0, 65535)
+                                           : uni(g, 0, 1) ? uni(g, 0, 3599)
+                                                          : (az + uni(g, 3500, 3700)) % 3600);
+    s.flags = static_cast<uint8_t>(uni(g, 0, 7) == 0 ? 0 : kPrevAz);
+    s.ticks_in_step = static_cast<uint16_t>(uni(g, 0, 7) == 0 ? 0 : uni(g, 1, 65535));
+    p.leave_window_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? 20 : uni(g, 0, 450));
+    const int32_t daz = (s.flags & kPrevAz) ? diff(az, s.prev_az_ddeg) : 0;
+    const int32_t now = diff(az, goal), prev = diff(s.prev_az_ddeg, goal);
+    int want = 0;
+    if ((now < 0 ? -now : now) <= p.leave_window_ddeg)
+      want = 1;
+    else if ((s.flags & kPrevAz) && s.ticks_in_step != 0 &&
+             ((prev < 0 && now > 0) || (prev > 0 && now < 0)))
+      want = (prev < 0 ? -prev : prev) + (now < 0 ? -now : now) < 1800;
+    ASSERT_EQ(want, wf_arith_heading_reached(&s, &p, az, static_cast<int16_t>(daz), goal))
+        << az << " " << goal << " " << s.prev_az_ddeg << " " << p.leave_window_ddeg;
   }
 }
 

@@ -22,7 +22,7 @@
 
 namespace {
 
-static_assert(sizeof(wf_state_t) == 64, "wf_state_t has no padding to compare");
+static_assert(sizeof(wf_state_t) == 116, "wf_state_t has no padding to compare");
 // The paper's state: the fields the reference core knows (wf_state_t's
 // first block); the rest is derived or the point goal's.
 constexpr size_t kPaperState = offsetof(wf_state_t, echo_safe_us);
@@ -176,8 +176,11 @@ wf_state_t random_state(Rng& g, const wf_params_t& p) {
   return s;
 }
 
+// pulses = false: everything but the two pulses (servo curves changed
+// after wf_init, whose slopes wf_init derived from the old ones).
 ::testing::AssertionResult same_step(const wf_state_t& s0, const wf_params_t& p,
-                                     const wf_input_t& in, wf_state_t* s_out = nullptr) {
+                                     const wf_input_t& in, wf_state_t* s_out = nullptr,
+                                     bool pulses = true) {
   wf_state_t a = s0, b = s0;
   wf_output_t oa, ob;
   std::memset(&oa, 0xA5, sizeof oa);
@@ -185,6 +188,7 @@ wf_state_t random_state(Rng& g, const wf_params_t& p) {
   wf_step(&a, &p, &in, &oa);
   wf_ref_step(&b, &p, &in, &ob);
   if (s_out) *s_out = a;
+  if (!pulses) oa.left_pulse_us = ob.left_pulse_us, oa.right_pulse_us = ob.right_pulse_us;
   if (std::memcmp(&oa, &ob, sizeof oa) != 0)
     return ::testing::AssertionFailure()
            << "output differs: new L/R " << oa.left_pulse_us << "/" << oa.right_pulse_us
@@ -240,20 +244,25 @@ TEST(WallfollowEquivalence, RandomStepsBitIdentical) {
   EXPECT_EQ(checked, 2000000);
 }
 
-// wf_step does not check params (only wf_init does): params changed after
-// wf_init to values wf_params_check refuses must still give what the old
-// core gave (everything except what was undefined there: a zero sonar scale
-// or wheel radius, fewer than one curve knot, int32 overflow of a curve
-// segment product or of Eq. 8's PD sum; knots out of order; and safe_D,
-// target_az, wall_side, the sonar scale and the wheel geometry, which wf_init turns into
-// thresholds, headings and reciprocals: a change of those needs a new
-// wf_init).
+// Params take effect at wf_init (wallfollow.h). What still holds without
+// it, pinned here: wf_step does not check params (only wf_init does), and
+// params it reads as they are (not derived by wf_init) changed after
+// wf_init, to values wf_params_check refuses, still give what the old core
+// gave (everything except what was undefined there: a zero sonar scale or
+// wheel radius, fewer than one curve knot, int32 overflow of a curve
+// segment product or of Eq. 8's PD sum; knots out of order). The servo
+// curves, like safe_D, target_az, wall_side, the sonar scale and the wheel
+// geometry, are derived by wf_init (the curves' slopes): changed without
+// wf_init, only the pulses may differ from the old core's (the rest of the
+// output and the state still agree, and every tick ends); changed and
+// re-initialised, everything agrees.
 TEST(WallfollowEquivalence, ParamsChangedAfterInitBitIdentical) {
   Rng g(31337);
   for (int run = 0; run < 20000; ++run) {
     wf_params_t p = random_params(g);
-    const wf_state_t s0 = random_state(g, p);
-    const int what = static_cast<int>(uni(g, 1, 9));
+    wf_state_t s0 = random_state(g, p);
+    const int what = static_cast<int>(uni(g, 1, 10));
+    bool pulses = true;
     switch (what) {
       case 1: p.d_mm = static_cast<uint16_t>(pick(g, 0, 65535)); break;
       case 2: p.v2_limit_mrad_s = static_cast<int16_t>(pick(g, -32768, 32767)); break;
@@ -273,6 +282,11 @@ TEST(WallfollowEquivalence, ParamsChangedAfterInitBitIdentical) {
         p.kd1_q16 = static_cast<int32_t>(pick(g, -4 * WF_GAIN_MAX_Q16, 4 * WF_GAIN_MAX_Q16));
         break;
       case 7: p.d_mm = static_cast<uint16_t>(pick(g, 1, 2000)); break;
+      case 8: {  // valid curves changed, then wf_init (a new run, as every caller does)
+        random_curve(g, uni(g, 0, 1) ? p.left : p.right);
+        s0 = random_state(g, p);
+        break;
+      }
       default: {  // pulses outside 500..2500, one knot (the knot search is
                   // a bisection: speeds must ascend, as the check demands)
         wf_curve_t& c = uni(g, 0, 1) ? p.left : p.right;
@@ -283,13 +297,15 @@ TEST(WallfollowEquivalence, ParamsChangedAfterInitBitIdentical) {
           w = static_cast<int16_t>(w + uni(g, 1, 2500));
           c.pulse_us[i] = static_cast<uint16_t>(pick(g, 0, 65535));
         }
+        pulses = false;
         break;
       }
     }
     for (int k = 0; k < 50; ++k) {
       const wf_input_t in = random_input(g, s0, false);
-      ASSERT_TRUE(same_step(s0, p, in)) << "run " << run << " change " << what << " case " << k
-                                        << " step " << int(s0.step) << " turned " << s0.turned_ddeg;
+      ASSERT_TRUE(same_step(s0, p, in, nullptr, pulses))
+          << "run " << run << " change " << what << " case " << k << " step " << int(s0.step)
+          << " turned " << s0.turned_ddeg;
     }
   }
 }

@@ -10,6 +10,7 @@
 // the true functions).
 #include <gtest/gtest.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -22,7 +23,14 @@
 
 namespace {
 
-static_assert(sizeof(wf_state_t) == 64, "wf_state_t has no padding to compare");
+static_assert(sizeof(wf_state_t) == 116, "wf_state_t has no padding to compare");
+// The state the reference knows: all but the servo curves' slopes and
+// last lookups (which wf_init derives and clears and the reference never
+// reads or writes; the outputs show that they hold).
+constexpr size_t kRefState = offsetof(wf_state_t, slope_q16);
+static_assert(kRefState + sizeof(wf_state_t::slope_q16) + sizeof(wf_state_t::memo_w) +
+                      sizeof(wf_state_t::memo_pulse) == sizeof(wf_state_t),
+              "slopes and memo last");
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");
 
 using Rng = std::mt19937_64;
@@ -200,7 +208,7 @@ wf_state_t random_state(Rng& g, const wf_params_t& p) {
            << " ev " << int(ob.events) << " e " << ob.e_k_mm << " v1 " << ob.v1_mrad_s
            << " v2 " << ob.v2_mrad_s << " (goal " << int(p.goal) << ", step "
            << int(s0.step) << ")";
-  if (std::memcmp(&a, &b, sizeof a) != 0)
+  if (std::memcmp(&a, &b, kRefState) != 0)
     return ::testing::AssertionFailure() << "state differs after the step (in step "
                                          << int(s0.step) << ", goal " << int(p.goal) << ")";
   return ::testing::AssertionSuccess();
@@ -225,7 +233,7 @@ TEST(WallfollowEquivalenceV2, DefaultsChecksAndInitAgree) {
     std::memset(&s2, 0x5A, sizeof s2);
     wf_init(&s1, &p);
     wf_ref2_init(&s2, &p);
-    ASSERT_EQ(0, std::memcmp(&s1, &s2, sizeof s1));
+    ASSERT_EQ(0, std::memcmp(&s1, &s2, kRefState));
   }
 }
 
@@ -305,7 +313,7 @@ TEST(WallfollowEquivalenceV2, ClosedLoopScenariosTickByTick) {
       wf_step(&s, &p, &in, &o);
       wf_ref2_step(&r, &p, &in, &ro);
       ASSERT_EQ(0, std::memcmp(&o, &ro, sizeof o)) << name << " tick " << ticks;
-      ASSERT_EQ(0, std::memcmp(&s, &r, sizeof s)) << name << " tick " << ticks;
+      ASSERT_EQ(0, std::memcmp(&s, &r, kRefState)) << name << " tick " << ticks;
       w.set_command(ServoCommand{o.left_pulse_us, o.right_pulse_us});
       w.advance_control_period();
       ++ticks;

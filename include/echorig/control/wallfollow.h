@@ -12,7 +12,8 @@
  *   _q16     value * 65536 (signed 16.16 fixed point)
  * Compass azimuth is clockwise from north, 0..3599 ddeg.
  *
- * Data flow: wf_params_t is configuration (read-only to the core),
+ * Data flow: wf_params_t is configuration (read-only to the core; a
+ * change takes effect at the next wf_init),
  * wf_state_t is the core's memory between ticks, wf_input_t / wf_output_t are
  * one tick's sensors and decision. wf_step() is the only thing that changes
  * state.
@@ -279,7 +280,8 @@ typedef struct {
  * Fixed size (no padding, host and AVR), no pointers. The first block is
  * the paper's state; the second is derived from the params by wf_init
  * (echo thresholds and reciprocals, so that wf_step never divides by a
- * parameter); the third is the point goal's pose estimate. */
+ * parameter); the third is the point goal's pose estimate; last the servo
+ * curves' last lookups. */
 typedef struct {
   uint8_t step;              /* WF_STEP_* */
   uint8_t flags;             /* internal WF_F_* bits (wallfollow.c) */
@@ -317,6 +319,13 @@ typedef struct {
   uint16_t echo_side_us;     /* echo < this <=> range < side_guard_mm (0 off) */
   uint8_t spare[2];          /* keeps the struct free of padding (the
                                 equivalence tests compare every byte) */
+  /* each servo curve's last lookup (left, right): speed and pulse, 0 =
+   * none (wf_init clears them) */
+  /* derived by wf_init: each servo curve's segment slopes (left, right),
+   * floor(65536 |dpulse| / dspeed) or 0 where the core divides instead */
+  uint16_t slope_q16[2][WF_CURVE_MAX - 1];
+  int16_t memo_w[2];
+  uint16_t memo_pulse[2];
 } wf_state_t;
 
 /* The paper's parameters (Table 1, section 5) and this project's defaults
@@ -339,7 +348,19 @@ enum {
 int wf_params_check(const wf_params_t *p);
 
 /* Start in Step 1. With params that fail wf_params_check the core starts
- * (and stays) in WF_STEP_STOPPED. */
+ * (and stays) in WF_STEP_STOPPED.
+ *
+ * Params take effect at wf_init: it derives from them what wf_step reads
+ * instead of dividing (wf_state_t's derived fields: the echo thresholds,
+ * the reciprocals, the leave heading, the pose goals' target) and clears
+ * the servo curves' last lookups. After a change of params call wf_init
+ * again (it also restarts the run in Step 1): wf_step with params changed
+ * since wf_init mixes the new values with what it derived from the old
+ * ones (a curve changed since then can repeat a pulse of the old curve
+ * for an unchanged speed); with new params that pass wf_params_check it
+ * still reads only the state and the params, and every tick ends. Every
+ * caller in this project (the native controller, the sweep, the firmware
+ * on PARAMS APPLY) re-initialises so. */
 void wf_init(wf_state_t *s, const wf_params_t *p);
 
 /* One control tick: sensors in, servo pulses and status out. The encoder
