@@ -106,6 +106,24 @@ static uint32_t wf_udiv(uint32_t n, uint16_t d) {
   return q;
 }
 
+/* floor(n / d) for n < 256 d (a quotient below 256): wf_udiv's steps on
+ * the 16-bit remainder n >> 8 < d and the 8 quotient bits only. */
+static uint8_t wf_udiv_q8(uint32_t n, uint16_t d) {
+  uint16_t r = (uint16_t)(n >> 8);
+  uint8_t q = (uint8_t)n, k = 8, top;
+  do {
+    top = (uint8_t)(r & 0x8000u ? 1u : 0u); /* bit 16 of the shifted r */
+    r = (uint16_t)(r << 1);
+    if (q & 0x80u) r |= 1u;
+    q = (uint8_t)(q << 1);
+    if (top || r >= d) {
+      r = (uint16_t)(r - d); /* mod 2^16: exact, the true result is < d */
+      q |= 1u;
+    }
+  } while (--k);
+  return q;
+}
+
 /* a * b as a 16x16 -> 32-bit product: avr-gcc's __umulhisi3, whose own
  * calling convention leaves the caller's registers alone. Where avr-gcc
  * can see that a 32-bit operand fits 16 bits it drops the zero extension
@@ -793,6 +811,7 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   }
   k = wf_udiv((uint32_t)p->half_track_um << 13, p->wheel_radius_um); /* 4096 * 2b / r */
   s->k2br_q12 = k < 26000u ? (uint16_t)k : 0u; /* then the quotient < 2^16 */
+  s->arc_num = wf_mul16((uint16_t)p->step3_v1_mrad_s, p->wheel_radius_um) >> 4;
   wf_curve_slopes(&p->left, s->slope_q16[0]);
   wf_curve_slopes(&p->right, s->slope_q16[1]);
 }
@@ -1212,18 +1231,20 @@ static int32_t wf_pd_case(const wf_params_t *p, int16_t f, int16_t r, uint8_t *p
  * (about the vertex, so the body rounds it at the distance it followed).
  * A tighter turn about a centre nearer than the vertex brings the body back
  * onto it, or onto the next face, within half a turn. The centre's speed is
- * r v1 - b v2, so v2 = v1 r / (R + b); num and den in 16 um units.
- * The quotient matters only below lim: num >= lim den <=> quotient >= lim
- * needs one product, and a quotient below lim fits 16 bits (wf_udiv's
- * short path). */
+ * r v1 - b v2, so v2 = v1 r / (R + b); num (wf_init: it is the run's
+ * constant) and den in 16 um units. The quotient matters only below lim:
+ * num >= lim den <=> quotient >= lim needs one product, and a quotient
+ * below lim fits 16 bits (wf_udiv's short path), below 256 (the usual
+ * limit) 8 bits. */
 static int16_t wf_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t lim) {
   uint16_t ra = (uint16_t)(s->prev_side_mm + p->blind_arc_mm), den = 0xFFFFu;
-  uint32_t num = wf_mul16((uint16_t)p->step3_v1_mrad_s, p->wheel_radius_um) >> 4, x;
+  uint32_t num = s->arc_num, x;
   if (ra >= s->prev_side_mm) { /* else R + blind_arc >= 2^16 mm: den saturates */
     x = wf_mul16(ra, 1000u) + p->half_track_um;
     if (x < 0x100000UL) den = (uint16_t)(x >> 4);
   }
   if (lim <= 0 || num >= wf_mul16((uint16_t)lim, den)) return lim;
+  if (lim <= 256) return (int16_t)wf_udiv_q8(num, den); /* num < 256 den */
   return (int16_t)wf_udiv(num, den); /* < lim: 16 bits */
 }
 

@@ -12,6 +12,7 @@
 
 uint16_t wf_arith_echo_for(uint32_t mm, uint16_t c) { return wf_echo_for(mm, c); }
 uint32_t wf_arith_udiv(uint32_t n, uint16_t d) { return wf_udiv(n, d); }
+uint8_t wf_arith_udiv_q8(uint32_t n, uint16_t d) { return wf_udiv_q8(n, d); }
 uint32_t wf_arith_pd_mag(uint16_t k, uint16_t ax) { return wf_pd_mag(k, ax); }
 uint16_t wf_arith_seg_slope(uint16_t den, uint16_t dp) { return wf_seg_slope(den, dp); }
 uint16_t wf_arith_seg_quot(uint16_t a, uint16_t den, uint16_t dp, uint16_t slope) {

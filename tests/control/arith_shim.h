@@ -13,6 +13,7 @@ void wf_arith_init(wf_state_t *s, const wf_params_t *p);
 int wf_arith_params_check(const wf_params_t *p);
 uint16_t wf_arith_echo_for(uint32_t mm, uint16_t c);
 uint32_t wf_arith_udiv(uint32_t n, uint16_t d);
+uint8_t wf_arith_udiv_q8(uint32_t n, uint16_t d);
 uint32_t wf_arith_pd_mag(uint16_t k, uint16_t ax);
 uint16_t wf_arith_seg_slope(uint16_t den, uint16_t dp);
 uint16_t wf_arith_seg_quot(uint16_t a, uint16_t den, uint16_t dp, uint16_t slope);

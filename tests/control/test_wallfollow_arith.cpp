@@ -174,6 +174,24 @@ TEST(WallfollowArith, UdivEqualsThePlainDivision) {
   }
 }
 
+// The 8-bit quotient's division (Step 3's blind arc below a limit of 256)
+// against the plain division: every n below 256 d for small divisors,
+// the edges n = 256 d - 1 and q d +- 1 and random n for every other d.
+TEST(WallfollowArith, UdivQ8EqualsThePlainDivision) {
+  Rng g(31);
+  for (uint32_t d = 1; d <= 65535u; ++d) {
+    if (d <= 64u) {
+      for (uint32_t n = 0; n < 256u * d; ++n)
+        ASSERT_EQ(n / d, wf_arith_udiv_q8(n, static_cast<uint16_t>(d))) << n << " / " << d;
+      continue;
+    }
+    const uint32_t q = uni(g, 0, 255);
+    const uint32_t ns[] = {0, d - 1u, d, 256u * d - 1u, q * d, q * d + d - 1u, uni(g, 0, 256u * d - 1u)};
+    for (uint32_t n : ns)
+      ASSERT_EQ(n / d, wf_arith_udiv_q8(n, static_cast<uint16_t>(d))) << n << " / " << d;
+  }
+}
+
 // wf_init derives the same state as before from random valid-looking
 // params (the echo thresholds, the reciprocal and 2b/r among them): the
 // derived fields against the oracle divisions.
@@ -189,6 +207,7 @@ TEST(WallfollowArith, InitDerivesTheOracleValues) {
     p.side_guard_mm = static_cast<uint16_t>(uni(g, 0, 1) ? uni(g, 0, 4000) : 0);
     p.wheel_radius_um = static_cast<uint16_t>(uni(g, 1000, 65535));
     p.half_track_um = static_cast<uint16_t>(uni(g, 1000, 65535));
+    p.step3_v1_mrad_s = static_cast<int16_t>(uni(g, 1, 10000));
     wf_state_t s;
     wf_arith_init(&s, &p);
     ASSERT_NE(WF_STEP_STOPPED, s.step);
@@ -201,6 +220,9 @@ TEST(WallfollowArith, InitDerivesTheOracleValues) {
     EXPECT_EQ(c >= 11u ? static_cast<uint16_t>(655360u / c) : 0u, s.mm_recip);
     const uint32_t k = (static_cast<uint32_t>(p.half_track_um) << 13) / p.wheel_radius_um;
     ASSERT_EQ(k < 26000u ? k : 0u, s.k2br_q12) << p.half_track_um << " " << p.wheel_radius_um;
+    EXPECT_EQ((static_cast<uint32_t>(static_cast<uint16_t>(p.step3_v1_mrad_s)) *
+               p.wheel_radius_um) >> 4,
+              s.arc_num);
     // the servo curves' slopes (the default curves; 0 beyond the knots)
     for (int side = 0; side < 2; ++side) {
       const wf_curve_t& cv = side ? p.right : p.left;
@@ -504,6 +526,9 @@ TEST(WallfollowArith, BlindArcEqualsThePlainQuotient) {
     const uint32_t arc = ((static_cast<uint32_t>(static_cast<uint16_t>(p.step3_v1_mrad_s)) *
                            p.wheel_radius_um) >> 4) / (den > 0xFFFFu ? 0xFFFFu : den);
     const int16_t want = lim > 0 && static_cast<uint32_t>(lim) > arc ? static_cast<int16_t>(arc) : lim;
+    // the numerator as wf_init derives it (InitDerivesTheOracleValues)
+    s.arc_num = (static_cast<uint32_t>(static_cast<uint16_t>(p.step3_v1_mrad_s)) *
+                 p.wheel_radius_um) >> 4;
     ASSERT_EQ(want, wf_arith_blind_arc(&s, &p, lim))
         << s.prev_side_mm << " " << p.blind_arc_mm << " " << p.half_track_um << " "
         << p.wheel_radius_um << " " << p.step3_v1_mrad_s << " " << lim;

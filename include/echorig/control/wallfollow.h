@@ -281,7 +281,8 @@ typedef struct {
  * the paper's state; the second is derived from the params by wf_init
  * (echo thresholds and reciprocals, so that wf_step never divides by a
  * parameter); the third is the point goal's pose estimate; last the servo
- * curves' last lookups. */
+ * curves' slopes (wf_init), their last lookups and the blind arc's
+ * numerator (wf_init). */
 typedef struct {
   uint8_t step;              /* WF_STEP_* */
   uint8_t flags;             /* internal WF_F_* bits (wallfollow.c) */
@@ -326,6 +327,8 @@ typedef struct {
   uint16_t slope_q16[2][WF_CURVE_MAX - 1];
   int16_t memo_w[2];
   uint16_t memo_pulse[2];
+  uint32_t arc_num;          /* wf_init: (step3_v1 r) >> 4, Step 3's blind
+                                arc's numerator (16 um units) */
 } wf_state_t;
 
 /* The paper's parameters (Table 1, section 5) and this project's defaults
