@@ -25,6 +25,7 @@ int wf_arith_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_t
                              uint16_t goal) {
   return wf_heading_reached(s, p, az, daz, goal);
 }
+int32_t wf_arith_mul_q16(int32_t a, int32_t b) { return wf_mul_q16(a, b); }
 int16_t wf_arith_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t lim) {
   return wf_blind_arc(s, p, lim);
 }
