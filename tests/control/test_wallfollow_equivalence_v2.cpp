@@ -23,14 +23,15 @@
 
 namespace {
 
-static_assert(sizeof(wf_state_t) == 120, "wf_state_t has no padding to compare");
-// The state the reference knows: all but the servo curves' slopes and
-// last lookups and the blind arc's numerator (which wf_init derives and
-// clears and the reference never reads or writes; the outputs show that
-// they hold).
+static_assert(sizeof(wf_state_t) == 100, "wf_state_t has no padding to compare");
+// The state the reference knows: all but what wf_init derives or clears
+// for the servo curves and the blind arc (slopes, last lookups, the
+// numerator), which the reference never reads or writes (the outputs show
+// that they hold).
 constexpr size_t kRefState = offsetof(wf_state_t, slope_q16);
 static_assert(kRefState + sizeof(wf_state_t::slope_q16) + sizeof(wf_state_t::memo_w) +
-                      sizeof(wf_state_t::memo_pulse) + sizeof(wf_state_t::arc_num) ==
+                      sizeof(wf_state_t::memo_pulse) + sizeof(wf_state_t::slope_right) +
+                      sizeof(wf_state_t::spare2) + sizeof(wf_state_t::arc_num) ==
                   sizeof(wf_state_t),
               "slopes, memo and numerator last");
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");
