@@ -544,34 +544,35 @@ WF_NOINLINE static uint16_t wf_seg_quot(uint16_t a, uint16_t den, uint16_t dp, u
   return (uint16_t)wf_udiv(n, den);
 }
 
-/* Every segment's slope of the left curve l (0 beyond its knots), and
- * whether the right curve c shares them: the same speeds and pulse steps
- * (up or down: the default calibration is one curve mirrored at 1500 us),
- * so that one table in RAM serves both. Checked pulses (500..2500): the
- * steps are exact mod 2^16. */
-static void wf_curve_slopes(const wf_curve_t *l, const wf_curve_t *c, wf_state_t *s) {
-  uint8_t i, same = l->n == c->n && l->wheel_mrad_s[0] == c->wheel_mrad_s[0];
+/* Every segment's slope of the servo curves (0 beyond the knots), one
+ * table for both: when the right curve c has the left curve l's speeds
+ * and pulse steps (up or down: the default calibration is one curve
+ * mirrored at 1500 us), their slopes are the same; else the table stays
+ * 0 (wf_init cleared it) and both curves divide. Checked pulses
+ * (500..2500): the steps are exact mod 2^16. */
+static void wf_curve_slopes(const wf_curve_t *l, const wf_curve_t *c, uint16_t *slope) {
+  uint8_t i;
+  if (l->n != c->n || l->wheel_mrad_s[0] != c->wheel_mrad_s[0]) return;
   for (i = 1; i < l->n; ++i) {
     uint16_t d = (uint16_t)(l->pulse_us[i] - l->pulse_us[i - 1]);
     uint16_t dr = (uint16_t)(c->pulse_us[i] - c->pulse_us[i - 1]);
-    s->slope_q16[i - 1] =
+    if (l->wheel_mrad_s[i] != c->wheel_mrad_s[i] || (dr != d && dr != (uint16_t)-d)) return;
+  }
+  for (i = 1; i < l->n; ++i) {
+    uint16_t d = (uint16_t)(l->pulse_us[i] - l->pulse_us[i - 1]);
+    slope[i - 1] =
         wf_seg_slope((uint16_t)((uint16_t)l->wheel_mrad_s[i] - (uint16_t)l->wheel_mrad_s[i - 1]),
                      d < 0x8000u ? d : (uint16_t)-d);
-    if (l->wheel_mrad_s[i] != c->wheel_mrad_s[i] || (dr != d && dr != (uint16_t)-d)) same = 0;
   }
-  s->slope_right = same;
 }
 
 /* Inverse servo curve: wheel speed (mrad/s) -> pulse (us), linear between
- * knots, clamped at the ends (the servo's saturation). side: 0 left, 1
- * right, for the segment slopes (wf_init): the left's, which the right
- * shares when it mirrors them, else none (every segment divides). w: the speed
+ * knots, clamped at the ends (the servo's saturation). slope: the
+ * segments' slopes (wf_curve_slopes; 0: divide). w: the speed
  * saturated to int16 (wf_sat16; the end knots are int16, so the
  * saturation changes no pulse). Not inlined: a repeated speed
  * (wf_memo_pulse) then saves none of its registers. */
-WF_NOINLINE static uint16_t wf_curve_pulse(const wf_curve_t *c, const wf_state_t *s, uint8_t side,
-                                           int16_t w) {
-  const uint16_t *slope = side && !s->slope_right ? (const uint16_t *)0 : s->slope_q16;
+WF_NOINLINE static uint16_t wf_curve_pulse(const wf_curve_t *c, const uint16_t *slope, int16_t w) {
   const int16_t *k = c->wheel_mrad_s, *kk;
   const uint16_t *pp;
   uint8_t hi = (uint8_t)(c->n - 1u), mid;
@@ -595,7 +596,7 @@ WF_NOINLINE static uint16_t wf_curve_pulse(const wf_curve_t *c, const wf_state_t
   a = (uint16_t)((uint16_t)w - (uint16_t)kk[-1]);
   den = (uint16_t)((uint16_t)kk[0] - (uint16_t)kk[-1]);
   dp = (uint16_t)(p1 >= p0 ? p1 - p0 : p0 - p1);
-  q = wf_seg_quot(a, den, dp, slope ? slope[kk - k - 1] : 0u);
+  q = wf_seg_quot(a, den, dp, slope[kk - k - 1]);
   return (uint16_t)(p1 >= p0 ? p0 + q : p0 - q);
 }
 
@@ -634,7 +635,7 @@ static uint32_t wf_wheel_term(const wf_state_t *s, const wf_params_t *p, uint16_
 static uint16_t wf_memo_pulse(wf_state_t *s, const wf_curve_t *c, uint8_t side, int16_t w) {
   if (s->memo_pulse[side] && s->memo_w[side] == w) return s->memo_pulse[side];
   s->memo_w[side] = w;
-  return s->memo_pulse[side] = wf_curve_pulse(c, s, side, w);
+  return s->memo_pulse[side] = wf_curve_pulse(c, s->slope_q16, w);
 }
 
 static void wf_drive(wf_state_t *s, const wf_params_t *p, int32_t v1, int32_t v2,
@@ -808,7 +809,7 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   k = wf_udiv((uint32_t)p->half_track_um << 13, p->wheel_radius_um); /* 4096 * 2b / r */
   s->k2br_q12 = k < 26000u ? (uint16_t)k : 0u; /* then the quotient < 2^16 */
   s->arc_num = wf_mul16((uint16_t)p->step3_v1_mrad_s, p->wheel_radius_um) >> 4;
-  wf_curve_slopes(&p->left, &p->right, s);
+  wf_curve_slopes(&p->left, &p->right, s->slope_q16);
 }
 
 void wf_init(wf_state_t *s, const wf_params_t *p) {

@@ -18,8 +18,8 @@ uint16_t wf_arith_seg_slope(uint16_t den, uint16_t dp) { return wf_seg_slope(den
 uint16_t wf_arith_seg_quot(uint16_t a, uint16_t den, uint16_t dp, uint16_t slope) {
   return wf_seg_quot(a, den, dp, slope);
 }
-uint16_t wf_arith_curve_pulse(const wf_curve_t *c, const wf_state_t *s, uint8_t side, int16_t w) {
-  return wf_curve_pulse(c, s, side, w);
+uint16_t wf_arith_curve_pulse(const wf_curve_t *c, const uint16_t *slope, int16_t w) {
+  return wf_curve_pulse(c, slope, w);
 }
 int wf_arith_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_t az, int16_t daz,
                              uint16_t goal) {

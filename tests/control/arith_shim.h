@@ -17,7 +17,7 @@ uint8_t wf_arith_udiv_q8(uint32_t n, uint16_t d);
 uint32_t wf_arith_pd_mag(uint16_t k, uint16_t ax);
 uint16_t wf_arith_seg_slope(uint16_t den, uint16_t dp);
 uint16_t wf_arith_seg_quot(uint16_t a, uint16_t den, uint16_t dp, uint16_t slope);
-uint16_t wf_arith_curve_pulse(const wf_curve_t *c, const wf_state_t *s, uint8_t side, int16_t w);
+uint16_t wf_arith_curve_pulse(const wf_curve_t *c, const uint16_t *slope, int16_t w);
 int wf_arith_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_t az, int16_t daz,
                              uint16_t goal);
 int32_t wf_arith_mul_q16(int32_t a, int32_t b);

@@ -254,7 +254,7 @@ TEST(WallfollowArith, InitDerivesTheOracleValues) {
     EXPECT_EQ((static_cast<uint32_t>(static_cast<uint16_t>(p.step3_v1_mrad_s)) *
                p.wheel_radius_um) >> 4,
               s.arc_num);
-    // the left servo curve's slopes (the default curve; 0 beyond the
+    // the servo curves' slopes (the default left curve's; 0 beyond the
     // knots), which the default right curve (its mirror) shares
     const wf_curve_t& cv = p.left;
     for (int j = 0; j + 1 < WF_CURVE_MAX; ++j) {
@@ -265,7 +265,6 @@ TEST(WallfollowArith, InitDerivesTheOracleValues) {
       const uint32_t want = j + 1 < cv.n && dp < den && den <= 21845u ? (dp << 16) / den : 0u;
       ASSERT_EQ(want, s.slope_q16[j]) << j;
     }
-    ASSERT_EQ(1, s.slope_right);
   }
 }
 
@@ -316,7 +315,7 @@ TEST(WallfollowArith, CurveSegmentOffsetEqualsTheRoundedDivision) {
 // The whole curve with wf_init's slopes against the interpolation as the
 // core did it before (the rounded division per segment), for every int16
 // speed, on the default curves and on random valid ones (a right curve the
-// same as the left, mirrored, or its own: shared slopes or divisions).
+// same as the left or mirrored: one slope table; or its own: divisions).
 TEST(WallfollowArith, CurveWithSlopesEqualsTheInterpolation) {
   auto oracle = [](const wf_curve_t& c, int32_t w) -> uint16_t {
     if (w <= c.wheel_mrad_s[0]) return c.pulse_us[0];
@@ -330,6 +329,7 @@ TEST(WallfollowArith, CurveWithSlopesEqualsTheInterpolation) {
     return static_cast<uint16_t>(p0 + q);
   };
   Rng g(19);
+  int shared = 0, own = 0;
   for (int run = 0; run < 60; ++run) {
     wf_params_t p;
     wf_arith_params_default(&p);
@@ -349,29 +349,41 @@ TEST(WallfollowArith, CurveWithSlopesEqualsTheInterpolation) {
         for (int i = 0; i < c.n; ++i) p.right.pulse_us[i] = static_cast<uint16_t>(3000 - c.pulse_us[i]);
       if (run % 4 == 2)  // one step changed: its own curve
         p.right.pulse_us[uni(g, 0, c.n - 1u)] = static_cast<uint16_t>(uni(g, 500, 2500));
-      if (run % 4 == 3)  // one speed changed
-        p.right.wheel_mrad_s[c.n - 1] = static_cast<int16_t>(c.wheel_mrad_s[c.n - 1] + 1);
+      if (run % 4 == 3 && c.wheel_mrad_s[0] > -32768)  // one speed changed
+        p.right.wheel_mrad_s[0] = static_cast<int16_t>(c.wheel_mrad_s[0] - 1);
     }
     ASSERT_EQ(WF_OK, wf_arith_params_check(&p)) << run;
     wf_state_t s;
     wf_arith_init(&s, &p);
-    // the right curve shares the left's slopes when it has the same speeds
-    // and the same pulse steps up or down
+    // one slope table for both curves when the right has the left's
+    // speeds and pulse steps up or down
     bool same = p.left.n == p.right.n;
     for (int i = 0; same && i < p.left.n; ++i) {
       const int32_t dl = i ? p.left.pulse_us[i] - p.left.pulse_us[i - 1] : 0;
       const int32_t dr = i ? p.right.pulse_us[i] - p.right.pulse_us[i - 1] : 0;
       same = p.left.wheel_mrad_s[i] == p.right.wheel_mrad_s[i] && (dl == dr || dl == -dr);
     }
-    ASSERT_EQ(same ? 1 : 0, s.slope_right) << "run " << run;
+    // (the left curve's slopes), else the table is 0: both curves divide
+    for (int j = 0; j + 1 < WF_CURVE_MAX; ++j) {
+      const wf_curve_t& cv = p.left;
+      const uint32_t den = static_cast<uint16_t>(cv.wheel_mrad_s[j + 1] - cv.wheel_mrad_s[j]);
+      const uint32_t dp = cv.pulse_us[j + 1] >= cv.pulse_us[j]
+                              ? cv.pulse_us[j + 1] - cv.pulse_us[j]
+                              : cv.pulse_us[j] - cv.pulse_us[j + 1];
+      const uint32_t want =
+          same && j + 1 < cv.n && dp < den && den <= 21845u ? (dp << 16) / den : 0u;
+      ASSERT_EQ(want, s.slope_q16[j]) << "run " << run << " segment " << j;
+    }
+    ++(same ? shared : own);
     for (int side = 0; side < 2; ++side) {
       const wf_curve_t& c = side ? p.right : p.left;
       for (int32_t w = -32768; w <= 32767; ++w)
-        ASSERT_EQ(oracle(c, w), wf_arith_curve_pulse(&c, &s, static_cast<uint8_t>(side),
-                                                     static_cast<int16_t>(w)))
+        ASSERT_EQ(oracle(c, w), wf_arith_curve_pulse(&c, s.slope_q16, static_cast<int16_t>(w)))
             << "run " << run << " side " << side << " w " << w;
     }
   }
+  EXPECT_GT(shared, 10);  // both kinds of right curve were seen
+  EXPECT_GT(own, 10);
 }
 
 // wf_heading_reached's previous difference from daz (now - daz wrapped)

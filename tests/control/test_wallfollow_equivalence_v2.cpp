@@ -30,8 +30,8 @@ static_assert(sizeof(wf_state_t) == 100, "wf_state_t has no padding to compare")
 // that they hold).
 constexpr size_t kRefState = offsetof(wf_state_t, slope_q16);
 static_assert(kRefState + sizeof(wf_state_t::slope_q16) + sizeof(wf_state_t::memo_w) +
-                      sizeof(wf_state_t::memo_pulse) + sizeof(wf_state_t::slope_right) +
-                      sizeof(wf_state_t::spare2) + sizeof(wf_state_t::arc_num) ==
+                      sizeof(wf_state_t::memo_pulse) + sizeof(wf_state_t::spare2) +
+                      sizeof(wf_state_t::arc_num) ==
                   sizeof(wf_state_t),
               "slopes, memo and numerator last");
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");

@@ -320,18 +320,16 @@ typedef struct {
   uint16_t echo_side_us;     /* echo < this <=> range < side_guard_mm (0 off) */
   uint8_t spare[2];          /* keeps the struct free of padding (the
                                 equivalence tests compare every byte) */
-  /* derived by wf_init: the left servo curve's segment slopes,
-   * floor(65536 |dpulse| / dspeed) or 0 where the core divides instead;
-   * the right curve's too when slope_right is 1 */
+  /* derived by wf_init: the servo curves' segment slopes (one table for
+   * both: the right curve mirrors the left's steps, as the default
+   * calibration does; else all 0), floor(65536 |dpulse| / dspeed) or 0
+   * where the core divides instead */
   uint16_t slope_q16[WF_CURVE_MAX - 1];
   /* each curve's last lookup (left, right): speed and pulse, 0 = none
    * (wf_init clears them) */
   int16_t memo_w[2];
   uint16_t memo_pulse[2];
-  uint8_t slope_right;       /* wf_init: 1 when the right curve has the
-                                left's speeds and pulse steps (the default,
-                                mirrored calibration), 0: it divides */
-  uint8_t spare2;            /* keeps the struct free of padding */
+  uint8_t spare2[2];         /* keeps the struct free of padding */
   uint32_t arc_num;          /* wf_init: (step3_v1 r) >> 4, Step 3's blind
                                 arc's numerator (16 um units) */
 } wf_state_t;
