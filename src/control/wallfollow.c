@@ -527,11 +527,10 @@ static uint16_t wf_seg_slope(uint16_t den, uint16_t dp) {
  * a / 2^16 < 1/2, so the estimate floor(a S / 2^16) is above x - 3/2 and
  * the quotient at most x + 1/2: at most 1 below it. The remainder
  * a dp + den/2 - estimate den is then below 2 den < 65536, exact in
- * 16-bit arithmetic (mod 2^16), and one subtraction finishes it. S = 0 (no slope: a wide segment, a steep one,
- * dp = 0, or a state not made by wf_init) divides.
- * Not inlined: its caller then keeps only the end knot's pulse across it
- * (fewer registers saved on every call). */
-WF_NOINLINE static uint16_t wf_seg_quot(uint16_t a, uint16_t den, uint16_t dp, uint16_t slope) {
+ * 16-bit arithmetic (mod 2^16), and one subtraction finishes it. S = 0
+ * (no slope: a wide segment, a steep one, dp = 0, a right curve that does
+ * not mirror the left, or a state not made by wf_init) divides. */
+static uint16_t wf_seg_quot(uint16_t a, uint16_t den, uint16_t dp, uint16_t slope) {
   uint16_t q, rem;
   uint32_t n;
   if (slope) { /* one correction, no loop: a slope of other params ends too */
