@@ -108,18 +108,18 @@ static uint32_t wf_udiv(uint32_t n, uint16_t d) {
   return q;
 }
 
-/* floor(n / d) for n < 256 d (a quotient below 256): wf_udiv's steps on
- * the 16-bit remainder n >> 8 < d and the 8 quotient bits only. */
+/* floor(n / d) for n < 256 d (a quotient below 256) and d <= 32768:
+ * wf_udiv's steps on the 16-bit remainder n >> 8 < d, which stays below
+ * 2^16 when shifted (r < d <= 2^15), and the 8 quotient bits only. */
 static uint8_t wf_udiv_q8(uint32_t n, uint16_t d) {
   uint16_t r = (uint16_t)(n >> 8);
-  uint8_t q = (uint8_t)n, k = 8, top;
+  uint8_t q = (uint8_t)n, k = 8;
   do {
-    top = (uint8_t)(r & 0x8000u ? 1u : 0u); /* bit 16 of the shifted r */
     r = (uint16_t)(r << 1);
     if (q & 0x80u) r |= 1u;
     q = (uint8_t)(q << 1);
-    if (top || r >= d) {
-      r = (uint16_t)(r - d); /* mod 2^16: exact, the true result is < d */
+    if (r >= d) {
+      r = (uint16_t)(r - d);
       q |= 1u;
     }
   } while (--k);
@@ -711,10 +711,10 @@ static uint16_t wf_memo_pulse(wf_state_t *s, const wf_curve_t *c, uint8_t side, 
 static void wf_drive(wf_state_t *s, const wf_params_t *p, int32_t v1, int32_t v2,
                      uint8_t step, wf_output_t *out) {
   int32_t other, left, right;
-  if (v1 < -10000) v1 = -10000; /* inline: a call passes three int32 */
-  if (v1 > 10000) v1 = 10000;
-  if (v2 < -10000) v2 = -10000;
-  if (v2 > 10000) v2 = 10000;
+  /* inline: a call passes three int32; one unsigned compare each when
+   * already within +-10000 (the usual case) */
+  if ((uint32_t)v1 + 10000u > 20000u) v1 = v1 < 0 ? -10000 : 10000;
+  if ((uint32_t)v2 + 10000u > 20000u) v2 = v2 < 0 ? -10000 : 10000;
   other = (int32_t)wf_wheel_term(s, p, (uint16_t)(v2 < 0 ? -v2 : v2));
   if (step & WF_CENTRE) other = (int32_t)((uint32_t)other >> 1);
   if (v2 < 0) other = -other;
@@ -779,12 +779,14 @@ static uint16_t wf_side_mm(const wf_state_t *s, const wf_params_t *p, uint16_t e
   return wf_range_mm(s, p, echo);
 }
 
+/* One reading: 1..WF_ECHO_MAX_US (<=> e - 1 < WF_ECHO_MAX_US) or none. */
+#define WF_ECHO_OK(e) ((uint16_t)((e) - 1u) < WF_ECHO_MAX_US || (e) == WF_NO_ECHO)
+typedef char wf_six_sonars[WF_SONAR_COUNT == 6 ? 1 : -1];
 static int wf_input_valid(const wf_input_t *in) {
-  const uint16_t *e = in->echo_us, *end = e + WF_SONAR_COUNT;
-  if (in->azimuth_ddeg >= 3600u) return 0;
-  for (; e != end; ++e) /* 1..WF_ECHO_MAX_US <=> e - 1 < WF_ECHO_MAX_US */
-    if ((uint16_t)(*e - 1u) >= WF_ECHO_MAX_US && *e != WF_NO_ECHO) return 0;
-  return 1;
+  const uint16_t *e = in->echo_us;
+  /* unrolled: no loop count on every tick */
+  return in->azimuth_ddeg < 3600u && WF_ECHO_OK(e[0]) && WF_ECHO_OK(e[1]) && WF_ECHO_OK(e[2]) &&
+         WF_ECHO_OK(e[3]) && WF_ECHO_OK(e[4]) && WF_ECHO_OK(e[5]);
 }
 
 /* Eq. 6: U1 and U2 both closer than safe_D: range < safe_D <=>
@@ -919,7 +921,14 @@ static uint16_t wf_add_turn(uint16_t acc, int16_t d) {
  * mod 3600, so it equals wf_angle_diff(prev_az, goal) without a call. */
 static int wf_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_t az,
                               int16_t daz, uint16_t goal) {
-  int16_t now = wf_angle_diff(az, goal), prev;
+  int16_t now, prev;
+  if (goal < 3600u) { /* wf_angle_diff's 16-bit path inline (az is valid) */
+    now = (int16_t)((int16_t)az - (int16_t)goal);
+    if (now > 1800) now = (int16_t)(now - 3600);
+    if (now <= -1800) now = (int16_t)(now + 3600);
+  } else {
+    now = wf_angle_diff(az, goal);
+  }
   if ((uint16_t)(now < 0 ? -now : now) <= p->leave_window_ddeg) return 1;
   if (!(s->flags & WF_F_PREV_AZ) || s->ticks_in_step == 0) return 0;
   prev = (int16_t)(now - daz); /* (-3600, 3600) */
@@ -1340,7 +1349,8 @@ static int16_t wf_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t l
     if (x < 0x100000UL) den = (uint16_t)(x >> 4);
   }
   if (lim <= 0 || num >= wf_mul16((uint16_t)lim, den)) return lim;
-  if (lim <= 256) return (int16_t)wf_udiv_q8(num, den); /* num < 256 den */
+  if (lim <= 256 && den <= 0x8000u) /* num < 256 den; R below 0.52 m */
+    return (int16_t)wf_udiv_q8(num, den);
   return (int16_t)wf_udiv(num, den); /* < lim: 16 bits */
 }
 

@@ -206,12 +206,13 @@ TEST(WallfollowArith, UdivEqualsThePlainDivision) {
   }
 }
 
-// The 8-bit quotient's division (Step 3's blind arc below a limit of 256)
-// against the plain division: every n below 256 d for small divisors,
-// the edges n = 256 d - 1 and q d +- 1 and random n for every other d.
+// The 8-bit quotient's division (Step 3's blind arc below a limit of 256,
+// divisors up to 2^15) against the plain division: every n below 256 d for
+// small divisors, the edges n = 256 d - 1 and q d +- 1 and random n for
+// every other d.
 TEST(WallfollowArith, UdivQ8EqualsThePlainDivision) {
   Rng g(31);
-  for (uint32_t d = 1; d <= 65535u; ++d) {
+  for (uint32_t d = 1; d <= 32768u; ++d) {
     if (d <= 64u) {
       for (uint32_t n = 0; n < 256u * d; ++n)
         ASSERT_EQ(n / d, wf_arith_udiv_q8(n, static_cast<uint16_t>(d))) << n << " / " << d;
