@@ -703,7 +703,7 @@ static uint32_t wf_wheel_term(const wf_state_t *s, const wf_params_t *p, uint16_
  * 3's outer wheel, the turns). A pulse is never 0 (wf_params_check), so 0
  * is "none" (wf_init clears it); the memo holds for the curves of wf_init. */
 static uint16_t wf_memo_pulse(wf_state_t *s, const wf_curve_t *c, uint8_t side, int16_t w) {
-  if (s->memo_pulse[side] && s->memo_w[side] == w) return s->memo_pulse[side];
+  if (s->memo_w[side] == w && s->memo_pulse[side]) return s->memo_pulse[side];
   s->memo_w[side] = w;
   return s->memo_pulse[side] = wf_curve_pulse(c, s->slope_q16, w);
 }
@@ -779,8 +779,9 @@ static uint16_t wf_side_mm(const wf_state_t *s, const wf_params_t *p, uint16_t e
   return wf_range_mm(s, p, echo);
 }
 
-/* One reading: 1..WF_ECHO_MAX_US (<=> e - 1 < WF_ECHO_MAX_US) or none. */
-#define WF_ECHO_OK(e) ((uint16_t)((e) - 1u) < WF_ECHO_MAX_US || (e) == WF_NO_ECHO)
+/* One reading: none, or 1..WF_ECHO_MAX_US (<=> e - 1 < WF_ECHO_MAX_US);
+ * "none" first, the one compare of the silent beams (most of a tick's). */
+#define WF_ECHO_OK(e) ((e) == WF_NO_ECHO || (uint16_t)((e) - 1u) < WF_ECHO_MAX_US)
 typedef char wf_six_sonars[WF_SONAR_COUNT == 6 ? 1 : -1];
 static int wf_input_valid(const wf_input_t *in) {
   const uint16_t *e = in->echo_us;
