@@ -77,8 +77,10 @@ static int32_t wf_clamp32(int32_t x, int32_t lo, int32_t hi) {
  * term 2 b |v2| / r for |v2| < 32768 r / b: all of the paper's cases; else
  * the plain n / d below), a restoring division on 16-bit words (r:q, r the
  * remainder, q the dividend bits shifting out as quotient bits shift in)
- * runs only as many steps as the quotient has bits, skipping 8 and then 4
- * leading zero quotient bits at once. Invariant: r < d before each step.
+ * runs 16 steps, or 8 when the top 8 quotient bits are 0 (skipped at
+ * once): wf_step's usual paths do not divide here (wf_init derives the
+ * reciprocals and slopes they use; Step 3's blind arc has wf_udiv_q8), so
+ * no finer skip is worth its flash. Invariant: r < d before each step.
  * d = 0 takes the n / d path. */
 static uint32_t wf_udiv(uint32_t n, uint16_t d) {
   uint16_t r = (uint16_t)(n >> 16); /* remainder: the top half first */
@@ -93,12 +95,6 @@ static uint32_t wf_udiv(uint32_t n, uint16_t d) {
     q = (uint16_t)(q << 8);
     k = 8;
   }
-  t = (uint16_t)((uint16_t)(r << 4) | (q >> 12));
-  if (r < 0x1000u && t < d) { /* the same for the next 4 bits */
-    r = t;
-    q = (uint16_t)(q << 4);
-    k = (uint8_t)(k - 4u);
-  }
   do { /* one step: (r:q) <<= 1, then subtract d from r if it fits */
     top = (uint8_t)(r & 0x8000u ? 1u : 0u); /* bit 16 of the shifted r */
     r = (uint16_t)(r << 1);
@@ -106,6 +102,24 @@ static uint32_t wf_udiv(uint32_t n, uint16_t d) {
     q = (uint16_t)(q << 1);
     if (top || r >= d) {
       r = (uint16_t)(r - d); /* mod 2^16: exact, the true result is < d */
+      q |= 1u;
+    }
+  } while (--k);
+  return q;
+}
+
+/* floor(n / d) for n < 256 d (a quotient below 256) and d <= 32768:
+ * wf_udiv's steps on the 16-bit remainder n >> 8 < d, which stays below
+ * 2^16 when shifted (r < d <= 2^15), and the 8 quotient bits only. */
+static uint8_t wf_udiv_q8(uint32_t n, uint16_t d) {
+  uint16_t r = (uint16_t)(n >> 8);
+  uint8_t q = (uint8_t)n, k = 8;
+  do {
+    r = (uint16_t)(r << 1);
+    if (q & 0x80u) r |= 1u;
+    q = (uint8_t)(q << 1);
+    if (r >= d) {
+      r = (uint16_t)(r - d);
       q |= 1u;
     }
   } while (--k);
@@ -562,46 +576,77 @@ void wf_output_stop(wf_output_t *out) {
   out->v2_mrad_s = 0;
 }
 
-/* floor(n / d) for a quotient q <= m < 256 (n < 256 d) and d <= 32768:
- * the restoring division of wf_udiv on a 16-bit remainder that stays below
- * d (so its shift never carries out); the leading zero bits of m are
- * quotient bits 0, shifted in without a compare. */
-static uint8_t wf_udiv8(uint32_t n, uint16_t d, uint8_t m) {
-  uint16_t r = (uint16_t)(n >> 8); /* < d */
-  uint8_t b = (uint8_t)n, k = 8;
-  if (m == 0u) return 0;
-  while (!(m & 0x80u)) {
-    m = (uint8_t)(m << 1);
-    r = (uint16_t)(r << 1);
-    if (b & 0x80u) r |= 1u;
-    b = (uint8_t)(b << 1);
-    --k;
-  }
-  do {
-    r = (uint16_t)(r << 1);
-    if (b & 0x80u) r |= 1u;
-    b = (uint8_t)(b << 1);
-    if (r >= d) {
-      r = (uint16_t)(r - d);
-      b |= 1u;
-    }
-  } while (--k);
-  return b;
+/* x saturated to int16 (the high word is the sign extension of the low
+ * one <=> x + 32768 fits 16 bits). */
+static int16_t wf_sat16(int32_t x) {
+  if ((uint16_t)((uint32_t)(x + 32768) >> 16) == 0u) return (int16_t)x;
+  return x < 0 ? (int16_t)-32768 : (int16_t)32767;
 }
 
-/* Inverse servo curve: wheel speed (mrad/s, saturated to int16 first) ->
- * pulse (us), linear between knots, clamped at the ends (the servo's
- * saturation). */
-static uint16_t wf_curve_pulse(const wf_curve_t *c, int32_t w32) {
+/* The slope of a curve segment for wf_seg_quot: floor(dp * 2^16 / den)
+ * when dp < den <= WF_SLOPE_DEN_MAX, else 0 (divide). */
+#define WF_SLOPE_DEN_MAX 21845u /* a < 2^15 and 2 den fit 16 bits */
+static uint16_t wf_seg_slope(uint16_t den, uint16_t dp) {
+  if (dp >= den || den > WF_SLOPE_DEN_MAX) return 0;
+  return (uint16_t)wf_udiv((uint32_t)dp << 16, den); /* < 2^16: dp < den */
+}
+
+/* floor((a dp + den / 2) / den), the curve segment's rounded offset, for
+ * a < den (the plain division it replaces). With the segment's slope
+ * S = floor(dp 2^16 / den) (nonzero: dp < den <= WF_SLOPE_DEN_MAX) no
+ * division runs: x = a dp / den exceeds a S / 2^16 by less than
+ * a / 2^16 < 1/2, so the estimate floor(a S / 2^16) is above x - 3/2 and
+ * the quotient at most x + 1/2: at most 1 below it. The remainder
+ * a dp + den/2 - estimate den is then below 2 den < 65536, exact in
+ * 16-bit arithmetic (mod 2^16), and one subtraction finishes it. S = 0
+ * (no slope: a wide segment, a steep one, dp = 0, a right curve that does
+ * not mirror the left, or a state not made by wf_init) divides. */
+static uint16_t wf_seg_quot(uint16_t a, uint16_t den, uint16_t dp, uint16_t slope) {
+  uint16_t q, rem;
+  uint32_t n;
+  if (slope) { /* one correction, no loop: a slope of other params ends too */
+    q = (uint16_t)(wf_mul16(a, slope) >> 16);
+    rem = (uint16_t)((uint16_t)((unsigned)a * dp) + (uint16_t)(den >> 1) -
+                     (uint16_t)((unsigned)q * den));
+    return rem >= den ? (uint16_t)(q + 1u) : q;
+  }
+  n = wf_mul16(a, dp) + (den >> 1);
+  return (uint16_t)wf_udiv(n, den);
+}
+
+/* Every segment's slope of the servo curves (0 beyond the knots), one
+ * table for both: when the right curve c has the left curve l's speeds
+ * and pulse steps (up or down: the default calibration is one curve
+ * mirrored at 1500 us), their slopes are the same; else the table stays
+ * 0 (wf_init cleared it) and both curves divide. Checked pulses
+ * (500..2500): the steps are exact mod 2^16. */
+static void wf_curve_slopes(const wf_curve_t *l, const wf_curve_t *c, uint16_t *slope) {
+  uint8_t i;
+  if (l->n != c->n || l->wheel_mrad_s[0] != c->wheel_mrad_s[0]) return;
+  for (i = 1; i < l->n; ++i) {
+    uint16_t d = (uint16_t)(l->pulse_us[i] - l->pulse_us[i - 1]);
+    uint16_t dr = (uint16_t)(c->pulse_us[i] - c->pulse_us[i - 1]);
+    if (l->wheel_mrad_s[i] != c->wheel_mrad_s[i] || (dr != d && dr != (uint16_t)-d)) return;
+  }
+  for (i = 1; i < l->n; ++i) {
+    uint16_t d = (uint16_t)(l->pulse_us[i] - l->pulse_us[i - 1]);
+    slope[i - 1] =
+        wf_seg_slope((uint16_t)((uint16_t)l->wheel_mrad_s[i] - (uint16_t)l->wheel_mrad_s[i - 1]),
+                     d < 0x8000u ? d : (uint16_t)-d);
+  }
+}
+
+/* Inverse servo curve: wheel speed (mrad/s) -> pulse (us), linear between
+ * knots, clamped at the ends (the servo's saturation). slope: the
+ * segments' slopes (wf_curve_slopes; 0: divide). w: the speed
+ * saturated to int16 (wf_sat16; the end knots are int16, so the
+ * saturation changes no pulse). Not inlined: a repeated speed
+ * (wf_memo_pulse) then saves none of its registers. */
+WF_NOINLINE static uint16_t wf_curve_pulse(const wf_curve_t *c, const uint16_t *slope, int16_t w) {
   const int16_t *k = c->wheel_mrad_s, *kk;
   const uint16_t *pp;
   uint8_t hi = (uint8_t)(c->n - 1u), mid;
-  int16_t w;
   uint16_t p0, p1, a, den, dp, q;
-  uint32_t n;
-  /* outside int16: beyond the end knots (which are int16) */
-  if ((uint16_t)((uint32_t)(w32 + 32768) >> 16) != 0u) return c->pulse_us[w32 < 0 ? 0 : hi];
-  w = (int16_t)w32;
   if (w <= k[0]) return c->pulse_us[0];
   if (w >= k[hi]) return c->pulse_us[hi];
   /* k[0] < w < k[hi]: the knot pair around w, kk[-1] <= w < kk[0] (the
@@ -621,8 +666,7 @@ static uint16_t wf_curve_pulse(const wf_curve_t *c, int32_t w32) {
   a = (uint16_t)((uint16_t)w - (uint16_t)kk[-1]);
   den = (uint16_t)((uint16_t)kk[0] - (uint16_t)kk[-1]);
   dp = (uint16_t)(p1 >= p0 ? p1 - p0 : p0 - p1);
-  n = wf_mul16(a, dp) + (den >> 1);
-  q = dp < 256u && den <= 0x8000u ? wf_udiv8(n, den, (uint8_t)dp) : (uint16_t)wf_udiv(n, den);
+  q = wf_seg_quot(a, den, dp, slope[kk - k - 1]);
   return (uint16_t)(p1 >= p0 ? p0 + q : p0 - q);
 }
 
@@ -654,13 +698,23 @@ static uint32_t wf_wheel_term(const wf_state_t *s, const wf_params_t *p, uint16_
  * share the turn (left = v1 - (b/r) v2, right = v1 + (b/r) v2): v1 = 0
  * turns on the spot. */
 #define WF_CENTRE 0x80u
-static void wf_drive(const wf_state_t *s, const wf_params_t *p, int32_t v1, int32_t v2,
+/* wf_curve_pulse of curve side (0 left, 1 right), or its last result for
+ * the same speed (a wheel often keeps its speed from tick to tick: Step
+ * 3's outer wheel, the turns). A pulse is never 0 (wf_params_check), so 0
+ * is "none" (wf_init clears it); the memo holds for the curves of wf_init. */
+static uint16_t wf_memo_pulse(wf_state_t *s, const wf_curve_t *c, uint8_t side, int16_t w) {
+  if (s->memo_w[side] == w && s->memo_pulse[side]) return s->memo_pulse[side];
+  s->memo_w[side] = w;
+  return s->memo_pulse[side] = wf_curve_pulse(c, s->slope_q16, w);
+}
+
+static void wf_drive(wf_state_t *s, const wf_params_t *p, int32_t v1, int32_t v2,
                      uint8_t step, wf_output_t *out) {
   int32_t other, left, right;
-  if (v1 < -10000) v1 = -10000; /* inline: a call passes three int32 */
-  if (v1 > 10000) v1 = 10000;
-  if (v2 < -10000) v2 = -10000;
-  if (v2 > 10000) v2 = 10000;
+  /* inline: a call passes three int32; one unsigned compare each when
+   * already within +-10000 (the usual case) */
+  if ((uint32_t)v1 + 10000u > 20000u) v1 = v1 < 0 ? -10000 : 10000;
+  if ((uint32_t)v2 + 10000u > 20000u) v2 = v2 < 0 ? -10000 : 10000;
   other = (int32_t)wf_wheel_term(s, p, (uint16_t)(v2 < 0 ? -v2 : v2));
   if (step & WF_CENTRE) other = (int32_t)((uint32_t)other >> 1);
   if (v2 < 0) other = -other;
@@ -673,8 +727,8 @@ static void wf_drive(const wf_state_t *s, const wf_params_t *p, int32_t v1, int3
   } else {
     left -= other;
   }
-  out->left_pulse_us = wf_curve_pulse(&p->left, left);
-  out->right_pulse_us = wf_curve_pulse(&p->right, right);
+  out->left_pulse_us = wf_memo_pulse(s, &p->left, 0, wf_sat16(left));
+  out->right_pulse_us = wf_memo_pulse(s, &p->right, 1, wf_sat16(right));
   out->step = (uint8_t)(step & ~WF_CENTRE);
   out->v1_mrad_s = (int16_t)v1;
   out->v2_mrad_s = (int16_t)v2;
@@ -725,12 +779,15 @@ static uint16_t wf_side_mm(const wf_state_t *s, const wf_params_t *p, uint16_t e
   return wf_range_mm(s, p, echo);
 }
 
+/* One reading: none, or 1..WF_ECHO_MAX_US (<=> e - 1 < WF_ECHO_MAX_US);
+ * "none" first, the one compare of the silent beams (most of a tick's). */
+#define WF_ECHO_OK(e) ((e) == WF_NO_ECHO || (uint16_t)((e) - 1u) < WF_ECHO_MAX_US)
+typedef char wf_six_sonars[WF_SONAR_COUNT == 6 ? 1 : -1];
 static int wf_input_valid(const wf_input_t *in) {
-  const uint16_t *e = in->echo_us, *end = e + WF_SONAR_COUNT;
-  if (in->azimuth_ddeg >= 3600u) return 0;
-  for (; e != end; ++e) /* 1..WF_ECHO_MAX_US <=> e - 1 < WF_ECHO_MAX_US */
-    if ((uint16_t)(*e - 1u) >= WF_ECHO_MAX_US && *e != WF_NO_ECHO) return 0;
-  return 1;
+  const uint16_t *e = in->echo_us;
+  /* unrolled: no loop count on every tick */
+  return in->azimuth_ddeg < 3600u && WF_ECHO_OK(e[0]) && WF_ECHO_OK(e[1]) && WF_ECHO_OK(e[2]) &&
+         WF_ECHO_OK(e[3]) && WF_ECHO_OK(e[4]) && WF_ECHO_OK(e[5]);
 }
 
 /* Eq. 6: U1 and U2 both closer than safe_D: range < safe_D <=>
@@ -829,6 +886,8 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   }
   k = wf_udiv((uint32_t)p->half_track_um << 13, p->wheel_radius_um); /* 4096 * 2b / r */
   s->k2br_q12 = k < 26000u ? (uint16_t)k : 0u; /* then the quotient < 2^16 */
+  s->arc_num = wf_mul16((uint16_t)p->step3_v1_mrad_s, p->wheel_radius_um) >> 4;
+  wf_curve_slopes(&p->left, &p->right, s->slope_q16);
 }
 
 void wf_init(wf_state_t *s, const wf_params_t *p) {
@@ -856,13 +915,26 @@ static uint16_t wf_add_turn(uint16_t acc, int16_t d) {
 }
 
 /* Heading reached or crossed: |az - goal| <= window, or the signed
- * difference changed sign between two ticks through 0 (not through 180). */
+ * difference changed sign between two ticks through 0 (not through 180).
+ * daz: wf_step's az - prev_az (wf_angle_diff). The previous difference
+ * prev_az - goal is now - daz wrapped once into (-1800, 1800]: both
+ * wf_angle_diff results lie there and agree with the true differences
+ * mod 3600, so it equals wf_angle_diff(prev_az, goal) without a call. */
 static int wf_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_t az,
-                              uint16_t goal) {
-  int16_t now = wf_angle_diff(az, goal), prev;
+                              int16_t daz, uint16_t goal) {
+  int16_t now, prev;
+  if (goal < 3600u) { /* wf_angle_diff's 16-bit path inline (az is valid) */
+    now = (int16_t)((int16_t)az - (int16_t)goal);
+    if (now > 1800) now = (int16_t)(now - 3600);
+    if (now <= -1800) now = (int16_t)(now + 3600);
+  } else {
+    now = wf_angle_diff(az, goal);
+  }
   if ((uint16_t)(now < 0 ? -now : now) <= p->leave_window_ddeg) return 1;
   if (!(s->flags & WF_F_PREV_AZ) || s->ticks_in_step == 0) return 0;
-  prev = wf_angle_diff(s->prev_az_ddeg, goal);
+  prev = (int16_t)(now - daz); /* (-3600, 3600) */
+  if (prev > 1800) prev = (int16_t)(prev - 3600);
+  if (prev <= -1800) prev = (int16_t)(prev + 3600);
   if ((prev < 0 && now > 0) || (prev > 0 && now < 0))
     return (prev < 0 ? -prev : prev) + (now < 0 ? -now : now) < 1800;
   return 0;
@@ -1143,7 +1215,7 @@ static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
 /* Step 2's turn (Table 1: v1 = step2_v1, v2 = step2_v2 away from the
  * obstacle), or, with an edge close ahead (front guard) or after a hit
  * within align_spin_mm, the same turn on the spot at turn_v2. */
-static void wf_turn_away(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+static void wf_turn_away(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                          int32_t v1, uint8_t step, wf_output_t *out) {
   if ((p->front_guard_mm && wf_front_close(s, in)) ||
       ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg))
@@ -1209,7 +1281,7 @@ static int wf_loop_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
     s->loop_ddeg = (int16_t)(s->loop_ddeg + daz);
     if (s->loop_ddeg < 3600 && s->loop_ddeg > -3600) return 0;
   }
-  return wf_heading_reached(s, p, in->azimuth_ddeg,
+  return wf_heading_reached(s, p, in->azimuth_ddeg, daz,
                             wf_angle_add(wf_goal_bearing(g),
                                          p->wall_side == WF_SIDE_RIGHT ? 900 : -900));
 }
@@ -1219,7 +1291,7 @@ static int wf_loop_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
 static int wf_follow_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           int16_t daz, const wf_goal_t *g) {
   if (WF_HAS_POSE(p)) return wf_line_met(s, p, g) || (p->loop_leave && wf_loop_done(s, p, in, daz, g));
-  return wf_heading_reached(s, p, in->azimuth_ddeg, s->leave_az_ddeg);
+  return wf_heading_reached(s, p, in->azimuth_ddeg, daz, s->leave_az_ddeg);
 }
 
 /* Step 3 lost the wall (both side sonars silent for a whole turn or
@@ -1265,18 +1337,21 @@ static int32_t wf_pd_case(const wf_params_t *p, int16_t f, int16_t r, uint8_t *p
  * (about the vertex, so the body rounds it at the distance it followed).
  * A tighter turn about a centre nearer than the vertex brings the body back
  * onto it, or onto the next face, within half a turn. The centre's speed is
- * r v1 - b v2, so v2 = v1 r / (R + b); num and den in 16 um units.
- * The quotient matters only below lim: num >= lim den <=> quotient >= lim
- * needs one product, and a quotient below lim fits 16 bits (wf_udiv's
- * short path). */
+ * r v1 - b v2, so v2 = v1 r / (R + b); num (wf_init: it is the run's
+ * constant) and den in 16 um units. The quotient matters only below lim:
+ * num >= lim den <=> quotient >= lim needs one product, and a quotient
+ * below lim fits 16 bits (wf_udiv's short path), below 256 (the usual
+ * limit) 8 bits. */
 static int16_t wf_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t lim) {
   uint16_t ra = (uint16_t)(s->prev_side_mm + p->blind_arc_mm), den = 0xFFFFu;
-  uint32_t num = wf_mul16((uint16_t)p->step3_v1_mrad_s, p->wheel_radius_um) >> 4, x;
+  uint32_t num = s->arc_num, x;
   if (ra >= s->prev_side_mm) { /* else R + blind_arc >= 2^16 mm: den saturates */
     x = wf_mul16(ra, 1000u) + p->half_track_um;
     if (x < 0x100000UL) den = (uint16_t)(x >> 4);
   }
   if (lim <= 0 || num >= wf_mul16((uint16_t)lim, den)) return lim;
+  if (lim <= 256 && den <= 0x8000u) /* num < 256 den; R below 0.52 m */
+    return (int16_t)wf_udiv_q8(num, den);
   return (int16_t)wf_udiv(num, den); /* < lim: 16 bits */
 }
 
@@ -1404,7 +1479,7 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
     uint16_t goal = WF_IS_POINT(p) ? wf_goal_bearing(g) : p->target_az_ddeg;
     uint8_t ahead;
     s->turned_ddeg = wf_add_turn(s->turned_ddeg, daz);
-    if (wf_heading_reached(s, p, in->azimuth_ddeg, goal)) {
+    if (wf_heading_reached(s, p, in->azimuth_ddeg, daz, goal)) {
       s->flags |= WF_F_DRIVE;
     } else if (s->turned_ddeg > WF_ALIGN_MAX_TURN_DDEG) {
       wf_enter(s, WF_STEP_STOPPED);
