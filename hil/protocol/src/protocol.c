@@ -461,23 +461,27 @@ int hil_type_len_range(uint8_t type, uint8_t *min_len, uint8_t *max_len) {
   return 1;
 }
 
-/* Exact body length check (PARAMS: from its part byte and curve n). */
-static int body_len_ok(uint8_t type, const uint8_t *body, uint8_t len) {
+/* The type and the exact body length (PARAMS: from its part byte and
+ * curve n): HIL_OK, HIL_E_TYPE or HIL_E_LENGTH. One table read a frame. */
+static int body_check(uint8_t type, const uint8_t *body, uint8_t len) {
   uint8_t lo, hi, part;
   if (!hil_type_len_range(type, &lo, &hi)) {
-    return 0;
+    return HIL_E_TYPE;
   }
   if (len < lo || len > hi) {
-    return 0;
+    return HIL_E_LENGTH;
   }
   if (type != HIL_T_PARAMS) {
-    return 1;
+    return HIL_OK;
   }
   part = body[0];
   if (part == HIL_PARAMS_LEFT || part == HIL_PARAMS_RIGHT) {
-    return len >= 2 && body[1] <= WF_CURVE_MAX && len == HIL_LEN_PARAMS_CURVE(body[1]);
+    return len >= 2 && body[1] <= WF_CURVE_MAX && len == HIL_LEN_PARAMS_CURVE(body[1])
+               ? HIL_OK
+               : HIL_E_LENGTH;
   }
-  return part < sizeof part_len && len == HIL_FLASH_BYTE(part_len + part);
+  return part < sizeof part_len && len == HIL_FLASH_BYTE(part_len + part) ? HIL_OK
+                                                                          : HIL_E_LENGTH;
 }
 
 /* ---------------------------------------------------------------- unpack */
@@ -488,7 +492,7 @@ static int check_frame(const hil_frame_t *f, uint8_t type) {
   if (f->type != type) {
     return HIL_E_TYPE;
   }
-  if (!body_len_ok(type, f->body, f->len)) {
+  if (body_check(type, f->body, f->len) != HIL_OK) {
     return HIL_E_LENGTH;
   }
   return HIL_OK;
@@ -643,7 +647,7 @@ int hil_unpack_params(const hil_frame_t *f, wf_params_t *prm,
       get_fields(p, HIL_AT(prm, wf_params_t, gate_mm), ext_layout, sizeof ext_layout);
       return HIL_OK;
     default:
-      return HIL_E_VALUE; /* not reached: body_len_ok rejects it */
+      return HIL_E_VALUE; /* not reached: body_check rejects it */
   }
 }
 
@@ -737,6 +741,7 @@ static int reject(hil_decoder_t *d, uint8_t code) {
 static int finish(hil_decoder_t *d, hil_frame_t *out) {
   uint16_t crc, got;
   uint8_t body_len;
+  int rc;
   if (d->left != 0 || d->len < 4) {
     return reject(d, HIL_E_FRAMING); /* truncated block or too short */
   }
@@ -753,11 +758,9 @@ static int finish(hil_decoder_t *d, hil_frame_t *out) {
     return reject(d, HIL_E_VERSION);
   }
   body_len = (uint8_t)(d->len - 4u);
-  if (!hil_type_len_range(d->buf[1], NULL, NULL)) {
-    return reject(d, HIL_E_TYPE);
-  }
-  if (!body_len_ok(d->buf[1], d->buf + 2, body_len)) {
-    return reject(d, HIL_E_LENGTH);
+  rc = body_check(d->buf[1], d->buf + 2, body_len);
+  if (rc != HIL_OK) {
+    return reject(d, (uint8_t)rc);
   }
   ++d->stats.frames_ok;
   if (out != NULL) {
