@@ -33,6 +33,9 @@ uint16_t hil_crc16(uint16_t crc, const uint8_t *data, size_t n) {
 }
 
 /* ---------------------------------------------------------------- LE I/O */
+/* The fields outside a layout: SENSOR and COMMAND (the critical path: a
+ * layout loop costs the AVR about 300 more cycles a frame each way), the
+ * curves, LINK and the decoder's CRC. */
 static uint8_t *put_u8(uint8_t *p, uint8_t v) {
   *p = v;
   return p + 1;
@@ -107,18 +110,31 @@ static int32_t get_i32(const uint8_t *p) {
 #define HIL_LAYOUT_FITS(name, type, first, last) \
   typedef char name[offsetof(type, last) - offsetof(type, first) < 64u ? 1 : -1]
 
+/* The byte order of the wire is the AVR's: there a field's bytes in memory
+ * are its wire bytes, copied as they are (smallest and fastest); any other
+ * target converts through the field's value, whatever its byte order. */
+#if defined(__AVR__)
+#define HIL_LE_MEMORY 1
+#else
+#define HIL_LE_MEMORY 0
+#endif
+
 /* Pack n fields of the struct at src (from its first wire field). */
 static uint8_t *put_fields(uint8_t *p, const void *src, const uint8_t *lay, uint8_t n) {
   const uint8_t *s = (const uint8_t *)src;
   while (n-- > 0u) {
     uint8_t e = HIL_FLASH_BYTE(lay), w = (uint8_t)((e >> 6) + 1u), i;
     const uint8_t *f = s + (e & 0x3Fu);
-    uint32_t v = w == 1u ? *f : w == 2u ? *(const uint16_t *)(const void *)f
-                                        : *(const uint32_t *)(const void *)f;
     ++lay;
-    for (i = 0; i < w; ++i) {
-      *p++ = (uint8_t)v;
-      v >>= 8;
+    if (HIL_LE_MEMORY) {
+      for (i = 0; i < w; ++i) *p++ = f[i];
+    } else {
+      uint32_t v = w == 1u ? *f : w == 2u ? *(const uint16_t *)(const void *)f
+                                          : *(const uint32_t *)(const void *)f;
+      for (i = 0; i < w; ++i) {
+        *p++ = (uint8_t)v;
+        v >>= 8;
+      }
     }
   }
   return p;
@@ -131,17 +147,21 @@ static const uint8_t *get_fields(const uint8_t *p, void *dst, const uint8_t *lay
   while (n-- > 0u) {
     uint8_t e = HIL_FLASH_BYTE(lay), w = (uint8_t)((e >> 6) + 1u), i = w;
     uint8_t *f = d + (e & 0x3Fu);
-    uint32_t v = 0;
     ++lay;
-    while (i-- > 0u) v = (v << 8) | p[i];
-    p += w;
-    if (w == 1u) {
-      *f = (uint8_t)v;
-    } else if (w == 2u) {
-      *(uint16_t *)(void *)f = (uint16_t)v;
+    if (HIL_LE_MEMORY) {
+      for (i = 0; i < w; ++i) f[i] = p[i];
     } else {
-      *(uint32_t *)(void *)f = v;
+      uint32_t v = 0;
+      while (i-- > 0u) v = (v << 8) | p[i];
+      if (w == 1u) {
+        *f = (uint8_t)v;
+      } else if (w == 2u) {
+        *(uint16_t *)(void *)f = (uint16_t)v;
+      } else {
+        *(uint32_t *)(void *)f = v;
+      }
     }
+    p += w;
   }
   return p;
 }
@@ -411,18 +431,25 @@ size_t hil_encode_hello(uint8_t *out, size_t cap) {
 }
 
 /* ---------------------------------------------------------------- lengths */
+/* Body length per type HIL_T_FIRST..HIL_T_LAST (PARAMS: per part, below). */
+static const uint8_t type_len[] HIL_FLASH = {HIL_LEN_SENSOR, HIL_LEN_COMMAND, HIL_LEN_BOOT,
+                                             HIL_LEN_STATUS, 0,               HIL_LEN_ACK,
+                                             HIL_LEN_ERROR,  HIL_LEN_HELLO};
+typedef char type_len_fits[sizeof type_len == HIL_T_LAST - HIL_T_FIRST + 1 ? 1 : -1];
+/* PARAMS body length per part SCALARS..APPLY (LEFT/RIGHT: from their n). */
+static const uint8_t part_len[] HIL_FLASH = {HIL_LEN_PARAMS_SCALARS, 0, 0, HIL_LEN_PARAMS_LINK,
+                                             HIL_LEN_PARAMS_EXT, HIL_LEN_PARAMS_APPLY};
+typedef char part_len_fits[sizeof part_len == HIL_PARAMS_APPLY + 1 ? 1 : -1];
+
 int hil_type_len_range(uint8_t type, uint8_t *min_len, uint8_t *max_len) {
-  uint8_t lo, hi;
-  switch (type) {
-    case HIL_T_SENSOR: lo = hi = HIL_LEN_SENSOR; break;
-    case HIL_T_COMMAND: lo = hi = HIL_LEN_COMMAND; break;
-    case HIL_T_BOOT: lo = hi = HIL_LEN_BOOT; break;
-    case HIL_T_STATUS: lo = hi = HIL_LEN_STATUS; break;
-    case HIL_T_PARAMS: lo = 1; hi = HIL_MAX_BODY; break;
-    case HIL_T_ACK: lo = hi = HIL_LEN_ACK; break;
-    case HIL_T_ERROR: lo = hi = HIL_LEN_ERROR; break;
-    case HIL_T_HELLO: lo = hi = HIL_LEN_HELLO; break;
-    default: return 0;
+  uint8_t lo, hi, k = (uint8_t)(type - HIL_T_FIRST);
+  if (k >= sizeof type_len) {
+    return 0;
+  }
+  lo = hi = HIL_FLASH_BYTE(type_len + k);
+  if (type == HIL_T_PARAMS) {
+    lo = 1;
+    hi = HIL_MAX_BODY;
   }
   if (min_len) {
     *min_len = lo;
@@ -435,7 +462,7 @@ int hil_type_len_range(uint8_t type, uint8_t *min_len, uint8_t *max_len) {
 
 /* Exact body length check (PARAMS: from its part byte and curve n). */
 static int body_len_ok(uint8_t type, const uint8_t *body, uint8_t len) {
-  uint8_t lo, hi;
+  uint8_t lo, hi, part;
   if (!hil_type_len_range(type, &lo, &hi)) {
     return 0;
   }
@@ -445,17 +472,11 @@ static int body_len_ok(uint8_t type, const uint8_t *body, uint8_t len) {
   if (type != HIL_T_PARAMS) {
     return 1;
   }
-  switch (body[0]) {
-    case HIL_PARAMS_SCALARS: return len == HIL_LEN_PARAMS_SCALARS;
-    case HIL_PARAMS_LEFT:
-    case HIL_PARAMS_RIGHT:
-      return len >= 2 && body[1] <= WF_CURVE_MAX &&
-             len == HIL_LEN_PARAMS_CURVE(body[1]);
-    case HIL_PARAMS_LINK: return len == HIL_LEN_PARAMS_LINK;
-    case HIL_PARAMS_EXT: return len == HIL_LEN_PARAMS_EXT;
-    case HIL_PARAMS_APPLY: return len == HIL_LEN_PARAMS_APPLY;
-    default: return 0;
+  part = body[0];
+  if (part == HIL_PARAMS_LEFT || part == HIL_PARAMS_RIGHT) {
+    return len >= 2 && body[1] <= WF_CURVE_MAX && len == HIL_LEN_PARAMS_CURVE(body[1]);
   }
+  return part < sizeof part_len && len == HIL_FLASH_BYTE(part_len + part);
 }
 
 /* ---------------------------------------------------------------- unpack */
@@ -695,17 +716,18 @@ static void restart(hil_decoder_t *d) {
   d->discard = 0;
 }
 
+/* The counter of each rejection code HIL_E_CRC .. HIL_E_LENGTH (1..5);
+ * any other code counts as framing. */
+static const uint8_t reject_counter[] HIL_FLASH = {
+    offsetof(hil_decoder_stats_t, crc_errors), offsetof(hil_decoder_stats_t, framing_errors),
+    offsetof(hil_decoder_stats_t, version_errors), offsetof(hil_decoder_stats_t, type_errors),
+    offsetof(hil_decoder_stats_t, length_errors)};
+
 static int reject(hil_decoder_t *d, uint8_t code) {
-  uint32_t *n; /* one 32-bit increment, not one per case */
+  uint8_t k = (uint8_t)(code - HIL_E_CRC);
+  if (k >= sizeof reject_counter) k = HIL_E_FRAMING - HIL_E_CRC;
   d->last_error = code;
-  switch (code) {
-    case HIL_E_CRC: n = &d->stats.crc_errors; break;
-    case HIL_E_VERSION: n = &d->stats.version_errors; break;
-    case HIL_E_TYPE: n = &d->stats.type_errors; break;
-    case HIL_E_LENGTH: n = &d->stats.length_errors; break;
-    default: n = &d->stats.framing_errors; break;
-  }
-  ++*n;
+  ++*(uint32_t *)(void *)((uint8_t *)&d->stats + HIL_FLASH_BYTE(reject_counter + k));
   ++d->stats.resyncs;
   return HIL_DEC_ERROR;
 }
