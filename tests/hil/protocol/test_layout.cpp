@@ -248,6 +248,7 @@ Le ext_oracle(wf_params_t* p) {
   w.put(&p->loop_leave);
   w.put(&p->side_guard_mm);
   w.put(&p->leave_spin);
+  w.put(&p->align_spin_mm);
   return w;
 }
 
