@@ -1108,24 +1108,23 @@ static int16_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t 
 static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                         const wf_goal_t *g, uint8_t step, wf_output_t *out) {
   int16_t err = wf_angle_diff(wf_goal_bearing(g), in->azimuth_ddeg), v2;
-  int32_t u = 0;
+  int32_t u = p->step1_v1_mrad_s, lo = p->step2_v1_mrad_s;
   uint32_t d2;
   if (err > WF_PF_PIVOT_DDEG || err < -WF_PF_PIVOT_DDEG) {
-    v2 = err > 0 ? (int16_t)-p->turn_v2_mrad_s : p->turn_v2_mrad_s; /* 1..10000 */
+    wf_drive(s, p, 0, err > 0 ? -(int32_t)p->turn_v2_mrad_s : p->turn_v2_mrad_s,
+             (uint8_t)(step | WF_CENTRE), out);
+    return;
+  }
+  /* within the ramp's box the squared distance decides; outside it, it is
+   * beyond the ramp */
+  d2 = wf_goal_within(g, WF_PF_RAMP_MM - 1) ? wf_goal_d2(g) : 0xFFFFFFFFu;
+  if (d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && p->scan_ddeg) {
+    v2 = wf_scan_v2(s, p, in, err, -1); /* none near the point; no deadband */
   } else {
-    int16_t lo = p->step2_v1_mrad_s;
-    u = p->step1_v1_mrad_s;
-    /* within the ramp's box the squared distance decides; outside it, it
-     * is beyond the ramp */
-    d2 = wf_goal_within(g, WF_PF_RAMP_MM - 1) ? wf_goal_d2(g) : 0xFFFFFFFFu;
-    if (d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && p->scan_ddeg) {
-      v2 = wf_scan_v2(s, p, in, err, -1); /* none near the point; no deadband */
-    } else {
-      v2 = wf_hold_v2(p, err, -1);
-      if (d2 < (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && u > lo) {
-        uint32_t x = wf_mul16((uint16_t)((uint16_t)u - (uint16_t)lo), (uint16_t)((uint16_t)d2 >> 2));
-        u = lo + (int32_t)WF_BITS(x, 14);
-      }
+    v2 = wf_hold_v2(p, err, -1);
+    if (d2 < (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && u > lo) {
+      uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)d2 >> 2));
+      u = lo + (int32_t)WF_BITS(x, 14);
     }
   }
   wf_drive(s, p, u, v2, (uint8_t)(step | WF_CENTRE), out);
