@@ -331,20 +331,28 @@ static wf_en_t wf_sincos(uint16_t az) {
 
 /* floor(mn * 2^13 / mx) for mn < mx <= 32768 (the udiv of (mn << 13) by
  * mx): 13 restoring steps, on a remainder below mx whose doubling never
- * carries out of 16 bits. */
+ * carries out of 16 bits; one step, then six pairs (a pair per loop pass
+ * halves the loop's count and branch). */
+#define WF_RATIO_STEP()        \
+  do {                         \
+    r = (uint16_t)(r << 1);    \
+    q = (uint16_t)(q << 1);    \
+    if (r >= mx) {             \
+      r = (uint16_t)(r - mx);  \
+      q |= 1u;                 \
+    }                          \
+  } while (0)
 static uint16_t wf_ratio_q13(uint16_t mn, uint16_t mx) {
   uint16_t r = mn, q = 0;
-  uint8_t k = 13;
+  uint8_t k = 6;
+  WF_RATIO_STEP();
   do {
-    r = (uint16_t)(r << 1);
-    q = (uint16_t)(q << 1);
-    if (r >= mx) {
-      r = (uint16_t)(r - mx);
-      q |= 1u;
-    }
+    WF_RATIO_STEP();
+    WF_RATIO_STEP();
   } while (--k);
   return q;
 }
+#undef WF_RATIO_STEP
 
 /* round(8 atan(j / 32)) in ddeg (Q3), j = 0..33: knots 1/32 apart in the
  * octant's ratio (steps 0..143), one past 45 deg for the interpolation up
