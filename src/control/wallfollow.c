@@ -565,8 +565,12 @@ int wf_params_check(const wf_params_t *p) {
 
 /* ------------------------------------------------------------ outputs */
 
-void wf_output_stop(wf_output_t *out) {
-  if (!out) return;
+/* The safe output's fields (wf_output_stop; inline at wf_step's start,
+ * which every tick runs). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void wf_stop_fields(wf_output_t *out) {
   out->left_pulse_us = WF_STOP_PULSE_US;
   out->right_pulse_us = WF_STOP_PULSE_US;
   out->step = WF_STEP_STOPPED;
@@ -574,6 +578,11 @@ void wf_output_stop(wf_output_t *out) {
   out->e_k_mm = 0;
   out->v1_mrad_s = 0;
   out->v2_mrad_s = 0;
+}
+
+void wf_output_stop(wf_output_t *out) {
+  if (!out) return;
+  wf_stop_fields(out);
 }
 
 /* x saturated to int16 (the high word is the sign extension of the low
@@ -1516,7 +1525,7 @@ void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_outpu
   int16_t daz = 0;
   wf_goal_t g; /* point goal only (the area goal never reads it) */
   if (!out) return;
-  wf_output_stop(out);
+  wf_stop_fields(out);
   if (!s || !p || !in) return;
   if (!wf_input_valid(in)) return; /* safe stop, state untouched */
   if (s->step == WF_STEP_STOPPED || (s->flags & WF_F_BADPARAM)) return;
