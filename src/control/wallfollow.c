@@ -1529,7 +1529,16 @@ void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_outpu
   if (!s || !p || !in) return;
   if (!wf_input_valid(in)) return; /* safe stop, state untouched */
   if (s->step == WF_STEP_STOPPED || (s->flags & WF_F_BADPARAM)) return;
-  if (s->flags & WF_F_PREV_AZ) daz = wf_angle_diff(in->azimuth_ddeg, s->prev_az_ddeg);
+  if (s->flags & WF_F_PREV_AZ) { /* wf_angle_diff, its 16-bit path inline (az is valid) */
+    uint16_t prev = s->prev_az_ddeg;
+    if (prev < 3600u) {
+      daz = (int16_t)((int16_t)in->azimuth_ddeg - (int16_t)prev);
+      if (daz > 1800) daz = (int16_t)(daz - 3600);
+      if (daz <= -1800) daz = (int16_t)(daz + 3600);
+    } else {
+      daz = wf_angle_diff(in->azimuth_ddeg, prev);
+    }
+  }
   if (WF_HAS_POSE(p)) {
     wf_pose_update(s, p, in, daz);
     wf_to_target(s, &g);
