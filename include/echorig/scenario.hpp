@@ -212,6 +212,8 @@ struct ControllerConfig {
                                     // forward arc
   double align_spin = 0.15;         // m: Step 2 after a hit with U1/U2 closer than this
                                     // turns on the spot at turn_v2; 0: off (paper: the arc)
+  double back_off = 0.10;           // m: a turn on the spot with U1/U2 closer than this
+                                    // backs straight off instead; 0: off (the turn)
 };
 
 // ---------------------------------------------------------------- sim

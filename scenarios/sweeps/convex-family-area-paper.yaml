@@ -25,6 +25,7 @@ set:
   controller.side_guard: 0
   controller.leave_spin: false
   controller.align_spin: 0
+  controller.back_off: 0
 families:
   - name: open
     generate:

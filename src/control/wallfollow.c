@@ -421,7 +421,8 @@ static const wf_params_t wf_defaults WF_FLASH = {
     WF_DEFAULT_LOOP_LEAVE, /* loop_leave */
     WF_DEFAULT_SIDE_GUARD_MM, /* side_guard_mm */
     WF_DEFAULT_LEAVE_SPIN, /* leave_spin */
-    WF_DEFAULT_ALIGN_SPIN_MM /* align_spin_mm */
+    WF_DEFAULT_ALIGN_SPIN_MM, /* align_spin_mm */
+    WF_DEFAULT_BACK_MM /* back_mm */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -495,6 +496,7 @@ static const uint8_t wf_checks_b[] WF_FLASH = {
     WF_CK(blind_arc_mm, WF_CK_U16, WF_LO_0, 1000, WF_EPARAM_DISTANCE),
     WF_CK(side_guard_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(align_spin_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
+    WF_CK(back_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(blind_v2_mrad_s, WF_CK_U16, WF_LO_0, 10000, WF_EPARAM_SPEED),
     WF_CK(goal, WF_CK_U8, WF_LO_0, WF_POINT_GOAL ? WF_GOAL_LINE : WF_GOAL_AREA, WF_EPARAM_GOAL),
     WF_SPEED_CK(turn_v2_mrad_s, WF_LO_1)};
@@ -1140,6 +1142,21 @@ static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
   }
 }
 
+/* A turn on the spot at turn_v2 away from the obstacle, or straight back
+ * at step2_v1 while U1 or U2 is closer than back_mm (on the nearer echo,
+ * the threshold as wf_init's; only on a turn's ticks, so not kept). */
+static void wf_spin(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                    uint8_t step, wf_output_t *out) {
+  uint16_t a = in->echo_us[WF_U1], b = in->echo_us[WF_U2];
+  int16_t v1 = 0, v2 = p->turn_v2_mrad_s; /* 1..10000 (checked) */
+  if (p->wall_side != WF_SIDE_RIGHT) v2 = (int16_t)-v2;
+  if (p->back_mm && (a < b ? a : b) < wf_echo_for(p->back_mm, p->echo_us_per_cm)) {
+    v1 = (int16_t)-p->step2_v1_mrad_s; /* 0..10000 (checked) */
+    v2 = 0;
+  }
+  wf_drive(s, p, v1, v2, (uint8_t)(step | WF_CENTRE), out);
+}
+
 /* Step 2's turn (Table 1: v1 = step2_v1, v2 = step2_v2 away from the
  * obstacle), or, with an edge close ahead (front guard) or after a hit
  * within align_spin_mm, the same turn on the spot at turn_v2. */
@@ -1147,8 +1164,7 @@ static void wf_turn_away(const wf_state_t *s, const wf_params_t *p, const wf_inp
                          int32_t v1, uint8_t step, wf_output_t *out) {
   if ((p->front_guard_mm && wf_front_close(s, in)) ||
       ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg))
-    wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s, (uint8_t)(step | WF_CENTRE),
-             out);
+    wf_spin(s, p, in, step, out);
   else
     wf_drive(s, p, v1, wf_turn_sign(p) * (int32_t)p->step2_v2_mrad_s, step, out);
 }
@@ -1384,8 +1400,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
    * two echoes would turn back into it). rise_count (Step 2's) counts the
    * ticks down. */
   if (p->front_guard_mm && wf_guard_hold(s, p, in, daz, front & rear)) {
-    wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
-             (uint8_t)(WF_STEP_FOLLOW | WF_CENTRE), out);
+    wf_spin(s, p, in, WF_STEP_FOLLOW, out);
   } else {
     wf_drive(s, p, p->step3_v1_mrad_s, v2, WF_STEP_FOLLOW, out);
   }

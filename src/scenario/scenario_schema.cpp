@@ -511,6 +511,11 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "or an edge heard late, off the beams' axes): turn on the spot at turn_v2 instead of "
         "the forward arc, whose radius would carry the body into the face beside the vertex; "
         "0: off (the paper's arc at step2_v1 / step2_v2)");
+  t.add("back_off", &C::back_off, number("m", closed(0.0, 4.0)),
+        "a turn on the spot away from the obstacle (the front guard's in Steps 2-4, Step 2's "
+        "after a near hit) with U1 or U2 closer than this drives straight back at step2_v1 "
+        "instead: the body's front corners sweep forward in the turn, and the way the robot "
+        "came is clear; 0: off (the turn)");
   t.rule("gate_margin < 0 or safe_D + gate_margin <= 4 m (the core's gate in uint16 mm)",
          [](const Checker& c, const std::string& k, const ControllerConfig& cc) {
            if (cc.gate_margin >= 0.0 && !(cc.safe_D + cc.gate_margin <= 4.0))

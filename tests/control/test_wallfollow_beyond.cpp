@@ -382,6 +382,29 @@ TEST_F(Beyond, Step2SpinsAfterAHitWithinAlignSpin) {
   EXPECT_EQ(step(input(0)).v1_mrad_s, p.step2_v1_mrad_s);
 }
 
+// A turn on the spot with U1 closer than back_mm (8 cm, after a hit at
+// 9 cm) drives straight back at step2_v1 instead; at 11 cm (inside the
+// front guard, beyond back_mm) the turn on the spot again. back_mm 0: the
+// turn throughout.
+TEST_F(Beyond, ATurnOnTheSpotBacksOffWithinBackMm) {
+  for (uint16_t back : {uint16_t{WF_DEFAULT_BACK_MM}, uint16_t{0}}) {
+    p.back_mm = back;
+    init();
+    ASSERT_EQ(step(input(0, cm(9))).step, WF_STEP_ALIGN);
+    wf_output_t o = step(input(0, cm(8)));
+    EXPECT_EQ(o.step, WF_STEP_ALIGN);
+    EXPECT_EQ(o.v1_mrad_s, back ? -p.step2_v1_mrad_s : 0) << back;
+    EXPECT_EQ(o.v2_mrad_s, back ? 0 : p.turn_v2_mrad_s) << back;
+    if (back) {  // mirror-image curves: both wheels back at the same speed
+      EXPECT_EQ(o.left_pulse_us + o.right_pulse_us, 2 * WF_STOP_PULSE_US);
+      EXPECT_LT(o.left_pulse_us, WF_STOP_PULSE_US);
+    }
+    o = step(input(0, cm(11)));
+    EXPECT_EQ(o.v1_mrad_s, 0) << back;
+    EXPECT_EQ(o.v2_mrad_s, p.turn_v2_mrad_s) << back;
+  }
+}
+
 // The line goal: the area goal's target heading (north), the pose from the
 // encoders; Step 3 ends where the line from H north is crossed again
 // farther on, not at the paper's leave heading.

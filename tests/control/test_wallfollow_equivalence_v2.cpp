@@ -115,6 +115,7 @@ wf_params_t random_params(Rng& g) {
   p.side_guard_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   p.leave_spin = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
   p.align_spin_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
+  p.back_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   return p;
 }
 

@@ -163,6 +163,13 @@ typedef struct {
                                  the forward arc, whose radius would carry
                                  the body into the face beside the vertex;
                                  0..4000, 0 = off (paper: the arc) */
+  uint16_t back_mm;           /* a turn on the spot away from the obstacle
+                                 (the front guard's in Steps 2-4, Step 2's
+                                 after a near hit) with U1 or U2 closer than
+                                 this: drive straight back at step2_v1
+                                 instead (the body's front corners sweep
+                                 forward in the turn; the way the robot came
+                                 is clear); 0..4000, 0 = off (the turn) */
 } wf_params_t;
 
 /* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
@@ -282,6 +289,7 @@ typedef struct {
 #define WF_DEFAULT_SIDE_GUARD_MM 70u
 #define WF_DEFAULT_LEAVE_SPIN 0u
 #define WF_DEFAULT_ALIGN_SPIN_MM 150u
+#define WF_DEFAULT_BACK_MM 100u
 
 /* The core's memory between ticks. Opaque in spirit: only wf_* touch it.
  * Fixed size (no padding, host and AVR), no pointers. The first block is

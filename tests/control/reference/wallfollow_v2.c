@@ -326,6 +326,7 @@ void wf_params_default(wf_params_t *p) {
   p->side_guard_mm = WF_DEFAULT_SIDE_GUARD_MM;
   p->leave_spin = WF_DEFAULT_LEAVE_SPIN;
   p->align_spin_mm = WF_DEFAULT_ALIGN_SPIN_MM;
+  p->back_mm = WF_DEFAULT_BACK_MM;
 }
 
 /* ------------------------------------------------------------ checks */
@@ -345,7 +346,7 @@ static int wf_speed_ok(int16_t v, int16_t lo) { return v >= lo && v <= 10000; }
 static int wf_extra_check(const wf_params_t *p) {
   if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u ||
       p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u /* (later behaviour) */ ||
-      p->align_spin_mm > 4000u /* (later behaviour) */)
+      p->align_spin_mm > 4000u || p->back_mm > 4000u /* (later behaviour) */)
     return WF_EPARAM_DISTANCE;
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
   if (p->goal != WF_GOAL_AREA && (p->goal != WF_GOAL_POINT || !WF_POINT_GOAL))
@@ -835,6 +836,18 @@ static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, int
   }
 }
 
+/* (later behaviour) a turn on the spot away from the obstacle, or straight
+ * back at step2_v1 with an echo of U1 or U2 below the one of back_mm */
+static void wf_spin(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                    uint8_t step, wf_output_t *out) {
+  uint16_t back = p->back_mm ? wf_echo_for(p->back_mm, p->echo_us_per_cm) : 0u;
+  if (in->echo_us[WF_U1] < back || in->echo_us[WF_U2] < back)
+    wf_drive(s, p, -(int32_t)p->step2_v1_mrad_s, 0, (uint8_t)(step | WF_CENTRE), out);
+  else
+    wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s, (uint8_t)(step | WF_CENTRE),
+             out);
+}
+
 /* Step 2's turn (Table 1: v1 = step2_v1, v2 = step2_v2 away from the
  * obstacle), or, with an edge close ahead (front guard), the same turn on the
  * spot at turn_v2. */
@@ -844,8 +857,7 @@ static void wf_turn_away(const wf_state_t *s, const wf_params_t *p, const wf_inp
    * first guard_turn of the turn too */
   if ((p->front_guard_mm && wf_front_close(s, in)) ||
       ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg))
-    wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s, (uint8_t)(step | WF_CENTRE),
-             out);
+    wf_spin(s, p, in, step, out);
   else
     wf_drive(s, p, v1, wf_turn_sign(p) * (int32_t)p->step2_v2_mrad_s, step, out);
 }
@@ -1026,8 +1038,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
   }
   if (p->front_guard_mm && (s->rise_count || s->guard_left_ddeg)) {
     if (s->rise_count) --s->rise_count;
-    wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
-             (uint8_t)(WF_STEP_FOLLOW | WF_CENTRE), out);
+    wf_spin(s, p, in, WF_STEP_FOLLOW, out); /* (later behaviour: back_mm) */
   } else {
     wf_drive(s, p, p->step3_v1_mrad_s, v2, WF_STEP_FOLLOW, out);
   }

@@ -249,6 +249,7 @@ Le ext_oracle(wf_params_t* p) {
   w.put(&p->side_guard_mm);
   w.put(&p->leave_spin);
   w.put(&p->align_spin_mm);
+  w.put(&p->back_mm);
   return w;
 }
 
