@@ -1217,7 +1217,7 @@ static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
 /* A turn on the spot at turn_v2 away from the obstacle, or straight back
  * at step2_v1 while U1 or U2 is closer than back_mm (on the nearer echo,
  * the threshold as wf_init's; only on a turn's ticks, so not kept). */
-static void wf_spin(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+static void wf_spin(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                     uint8_t step, wf_output_t *out) {
   uint16_t a = in->echo_us[WF_U1], b = in->echo_us[WF_U2];
   int16_t v1 = 0, v2 = p->turn_v2_mrad_s; /* 1..10000 (checked) */

@@ -243,7 +243,8 @@ TEST_F(Core, Step3BlindArcAndGuardHold) {
   o = step(input(az));
   EXPECT_NEAR(o.v2_mrad_s, -arc, 2.0);
   EXPECT_GT(o.v2_mrad_s, -p.v2_limit_mrad_s);
-  o = step(input(az, cm(8), kNo));  // the next face ahead: the guard's turn away
+  // the next face ahead (inside the guard, beyond back_mm): the guard's turn away
+  o = step(input(az, cm(11), kNo));
   EXPECT_EQ(o.v1_mrad_s, 0);
   EXPECT_GT(o.v2_mrad_s, 0);
   for (int i = 0; i < 20 && o.v1_mrad_s == 0; ++i) o = step(input(az));
