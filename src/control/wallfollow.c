@@ -108,18 +108,18 @@ static uint32_t wf_udiv(uint32_t n, uint16_t d) {
   return q;
 }
 
-/* floor(n / d) for n < 256 d (a quotient below 256): wf_udiv's steps on
- * the 16-bit remainder n >> 8 < d and the 8 quotient bits only. */
+/* floor(n / d) for n < 256 d (a quotient below 256) and d <= 32768:
+ * wf_udiv's steps on the 16-bit remainder n >> 8 < d, which stays below
+ * 2^16 when shifted (r < d <= 2^15), and the 8 quotient bits only. */
 static uint8_t wf_udiv_q8(uint32_t n, uint16_t d) {
   uint16_t r = (uint16_t)(n >> 8);
-  uint8_t q = (uint8_t)n, k = 8, top;
+  uint8_t q = (uint8_t)n, k = 8;
   do {
-    top = (uint8_t)(r & 0x8000u ? 1u : 0u); /* bit 16 of the shifted r */
     r = (uint16_t)(r << 1);
     if (q & 0x80u) r |= 1u;
     q = (uint8_t)(q << 1);
-    if (top || r >= d) {
-      r = (uint16_t)(r - d); /* mod 2^16: exact, the true result is < d */
+    if (r >= d) {
+      r = (uint16_t)(r - d);
       q |= 1u;
     }
   } while (--k);
@@ -443,7 +443,8 @@ static const wf_params_t wf_defaults WF_FLASH = {
     WF_DEFAULT_LOOP_LEAVE, /* loop_leave */
     WF_DEFAULT_SIDE_GUARD_MM, /* side_guard_mm */
     WF_DEFAULT_LEAVE_SPIN, /* leave_spin */
-    WF_DEFAULT_ALIGN_SPIN_MM /* align_spin_mm */
+    WF_DEFAULT_ALIGN_SPIN_MM, /* align_spin_mm */
+    WF_DEFAULT_BACK_MM /* back_mm */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -517,6 +518,7 @@ static const uint8_t wf_checks_b[] WF_FLASH = {
     WF_CK(blind_arc_mm, WF_CK_U16, WF_LO_0, 1000, WF_EPARAM_DISTANCE),
     WF_CK(side_guard_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(align_spin_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
+    WF_CK(back_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(blind_v2_mrad_s, WF_CK_U16, WF_LO_0, 10000, WF_EPARAM_SPEED),
     WF_CK(goal, WF_CK_U8, WF_LO_0, WF_POINT_GOAL ? WF_GOAL_LINE : WF_GOAL_AREA, WF_EPARAM_GOAL),
     WF_SPEED_CK(turn_v2_mrad_s, WF_LO_1)};
@@ -573,8 +575,12 @@ int wf_params_check(const wf_params_t *p) {
 
 /* ------------------------------------------------------------ outputs */
 
-void wf_output_stop(wf_output_t *out) {
-  if (!out) return;
+/* The safe output's fields (wf_output_stop; inline at wf_step's start,
+ * which every tick runs). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void wf_stop_fields(wf_output_t *out) {
   out->left_pulse_us = WF_STOP_PULSE_US;
   out->right_pulse_us = WF_STOP_PULSE_US;
   out->step = WF_STEP_STOPPED;
@@ -582,6 +588,11 @@ void wf_output_stop(wf_output_t *out) {
   out->e_k_mm = 0;
   out->v1_mrad_s = 0;
   out->v2_mrad_s = 0;
+}
+
+void wf_output_stop(wf_output_t *out) {
+  if (!out) return;
+  wf_stop_fields(out);
 }
 
 /* x saturated to int16 (the high word is the sign extension of the low
@@ -711,7 +722,7 @@ static uint32_t wf_wheel_term(const wf_state_t *s, const wf_params_t *p, uint16_
  * 3's outer wheel, the turns). A pulse is never 0 (wf_params_check), so 0
  * is "none" (wf_init clears it); the memo holds for the curves of wf_init. */
 static uint16_t wf_memo_pulse(wf_state_t *s, const wf_curve_t *c, uint8_t side, int16_t w) {
-  if (s->memo_pulse[side] && s->memo_w[side] == w) return s->memo_pulse[side];
+  if (s->memo_w[side] == w && s->memo_pulse[side]) return s->memo_pulse[side];
   s->memo_w[side] = w;
   return s->memo_pulse[side] = wf_curve_pulse(c, s->slope_q16, w);
 }
@@ -719,10 +730,10 @@ static uint16_t wf_memo_pulse(wf_state_t *s, const wf_curve_t *c, uint8_t side, 
 static void wf_drive(wf_state_t *s, const wf_params_t *p, int32_t v1, int32_t v2,
                      uint8_t step, wf_output_t *out) {
   int32_t other, left, right;
-  if (v1 < -10000) v1 = -10000; /* inline: a call passes three int32 */
-  if (v1 > 10000) v1 = 10000;
-  if (v2 < -10000) v2 = -10000;
-  if (v2 > 10000) v2 = 10000;
+  /* inline: a call passes three int32; one unsigned compare each when
+   * already within +-10000 (the usual case) */
+  if ((uint32_t)v1 + 10000u > 20000u) v1 = v1 < 0 ? -10000 : 10000;
+  if ((uint32_t)v2 + 10000u > 20000u) v2 = v2 < 0 ? -10000 : 10000;
   other = (int32_t)wf_wheel_term(s, p, (uint16_t)(v2 < 0 ? -v2 : v2));
   if (step & WF_CENTRE) other = (int32_t)((uint32_t)other >> 1);
   if (v2 < 0) other = -other;
@@ -787,12 +798,15 @@ static uint16_t wf_side_mm(const wf_state_t *s, const wf_params_t *p, uint16_t e
   return wf_range_mm(s, p, echo);
 }
 
+/* One reading: none, or 1..WF_ECHO_MAX_US (<=> e - 1 < WF_ECHO_MAX_US);
+ * "none" first, the one compare of the silent beams (most of a tick's). */
+#define WF_ECHO_OK(e) ((e) == WF_NO_ECHO || (uint16_t)((e) - 1u) < WF_ECHO_MAX_US)
+typedef char wf_six_sonars[WF_SONAR_COUNT == 6 ? 1 : -1];
 static int wf_input_valid(const wf_input_t *in) {
-  const uint16_t *e = in->echo_us, *end = e + WF_SONAR_COUNT;
-  if (in->azimuth_ddeg >= 3600u) return 0;
-  for (; e != end; ++e) /* 1..WF_ECHO_MAX_US <=> e - 1 < WF_ECHO_MAX_US */
-    if ((uint16_t)(*e - 1u) >= WF_ECHO_MAX_US && *e != WF_NO_ECHO) return 0;
-  return 1;
+  const uint16_t *e = in->echo_us;
+  /* unrolled: no loop count on every tick */
+  return in->azimuth_ddeg < 3600u && WF_ECHO_OK(e[0]) && WF_ECHO_OK(e[1]) && WF_ECHO_OK(e[2]) &&
+         WF_ECHO_OK(e[3]) && WF_ECHO_OK(e[4]) && WF_ECHO_OK(e[5]);
 }
 
 /* Eq. 6: U1 and U2 both closer than safe_D: range < safe_D <=>
@@ -927,7 +941,14 @@ static uint16_t wf_add_turn(uint16_t acc, int16_t d) {
  * mod 3600, so it equals wf_angle_diff(prev_az, goal) without a call. */
 static int wf_heading_reached(const wf_state_t *s, const wf_params_t *p, uint16_t az,
                               int16_t daz, uint16_t goal) {
-  int16_t now = wf_angle_diff(az, goal), prev;
+  int16_t now, prev;
+  if (goal < 3600u) { /* wf_angle_diff's 16-bit path inline (az is valid) */
+    now = (int16_t)((int16_t)az - (int16_t)goal);
+    if (now > 1800) now = (int16_t)(now - 3600);
+    if (now <= -1800) now = (int16_t)(now + 3600);
+  } else {
+    now = wf_angle_diff(az, goal);
+  }
   if ((uint16_t)(now < 0 ? -now : now) <= p->leave_window_ddeg) return 1;
   if (!(s->flags & WF_F_PREV_AZ) || s->ticks_in_step == 0) return 0;
   prev = (int16_t)(now - daz); /* (-3600, 3600) */
@@ -1210,6 +1231,21 @@ static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
   }
 }
 
+/* A turn on the spot at turn_v2 away from the obstacle, or straight back
+ * at step2_v1 while U1 or U2 is closer than back_mm (on the nearer echo,
+ * the threshold as wf_init's; only on a turn's ticks, so not kept). */
+static void wf_spin(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                    uint8_t step, wf_output_t *out) {
+  uint16_t a = in->echo_us[WF_U1], b = in->echo_us[WF_U2];
+  int16_t v1 = 0, v2 = p->turn_v2_mrad_s; /* 1..10000 (checked) */
+  if (p->wall_side != WF_SIDE_RIGHT) v2 = (int16_t)-v2;
+  if (p->back_mm && (a < b ? a : b) < wf_echo_for(p->back_mm, p->echo_us_per_cm)) {
+    v1 = (int16_t)-p->step2_v1_mrad_s; /* 0..10000 (checked) */
+    v2 = 0;
+  }
+  wf_drive(s, p, v1, v2, (uint8_t)(step | WF_CENTRE), out);
+}
+
 /* Step 2's turn (Table 1: v1 = step2_v1, v2 = step2_v2 away from the
  * obstacle), or, with an edge close ahead (front guard) or after a hit
  * within align_spin_mm, the same turn on the spot at turn_v2. */
@@ -1217,8 +1253,7 @@ static void wf_turn_away(wf_state_t *s, const wf_params_t *p, const wf_input_t *
                          int32_t v1, uint8_t step, wf_output_t *out) {
   if ((p->front_guard_mm && wf_front_close(s, in)) ||
       ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg))
-    wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s, (uint8_t)(step | WF_CENTRE),
-             out);
+    wf_spin(s, p, in, step, out);
   else
     wf_drive(s, p, v1, wf_turn_sign(p) * (int32_t)p->step2_v2_mrad_s, step, out);
 }
@@ -1348,7 +1383,8 @@ static int16_t wf_blind_arc(const wf_state_t *s, const wf_params_t *p, int16_t l
     if (x < 0x100000UL) den = (uint16_t)(x >> 4);
   }
   if (lim <= 0 || num >= wf_mul16((uint16_t)lim, den)) return lim;
-  if (lim <= 256) return (int16_t)wf_udiv_q8(num, den); /* num < 256 den */
+  if (lim <= 256 && den <= 0x8000u) /* num < 256 den; R below 0.52 m */
+    return (int16_t)wf_udiv_q8(num, den);
   return (int16_t)wf_udiv(num, den); /* < lim: 16 bits */
 }
 
@@ -1456,8 +1492,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
    * two echoes would turn back into it). rise_count (Step 2's) counts the
    * ticks down. */
   if (p->front_guard_mm && wf_guard_hold(s, p, in, daz, front & rear)) {
-    wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
-             (uint8_t)(WF_STEP_FOLLOW | WF_CENTRE), out);
+    wf_spin(s, p, in, WF_STEP_FOLLOW, out);
   } else {
     wf_drive(s, p, p->step3_v1_mrad_s, v2, WF_STEP_FOLLOW, out);
   }
@@ -1513,11 +1548,20 @@ void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_outpu
   int16_t daz = 0;
   wf_goal_t g; /* point goal only (the area goal never reads it) */
   if (!out) return;
-  wf_output_stop(out);
+  wf_stop_fields(out);
   if (!s || !p || !in) return;
   if (!wf_input_valid(in)) return; /* safe stop, state untouched */
   if (s->step == WF_STEP_STOPPED || (s->flags & WF_F_BADPARAM)) return;
-  if (s->flags & WF_F_PREV_AZ) daz = wf_angle_diff(in->azimuth_ddeg, s->prev_az_ddeg);
+  if (s->flags & WF_F_PREV_AZ) { /* wf_angle_diff, its 16-bit path inline (az is valid) */
+    uint16_t prev = s->prev_az_ddeg;
+    if (prev < 3600u) {
+      daz = (int16_t)((int16_t)in->azimuth_ddeg - (int16_t)prev);
+      if (daz > 1800) daz = (int16_t)(daz - 3600);
+      if (daz <= -1800) daz = (int16_t)(daz + 3600);
+    } else {
+      daz = wf_angle_diff(in->azimuth_ddeg, prev);
+    }
+  }
   if (WF_HAS_POSE(p)) {
     wf_pose_update(s, p, in, daz);
     wf_to_target(s, &g);

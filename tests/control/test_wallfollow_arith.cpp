@@ -93,6 +93,7 @@ void old_params_default(wf_params_t* p) {
   p->side_guard_mm = WF_DEFAULT_SIDE_GUARD_MM;
   p->leave_spin = WF_DEFAULT_LEAVE_SPIN;
   p->align_spin_mm = WF_DEFAULT_ALIGN_SPIN_MM;
+  p->back_mm = WF_DEFAULT_BACK_MM;
 }
 
 // wf_echo_for as it divided before (oracle).
@@ -206,12 +207,13 @@ TEST(WallfollowArith, UdivEqualsThePlainDivision) {
   }
 }
 
-// The 8-bit quotient's division (Step 3's blind arc below a limit of 256)
-// against the plain division: every n below 256 d for small divisors,
-// the edges n = 256 d - 1 and q d +- 1 and random n for every other d.
+// The 8-bit quotient's division (Step 3's blind arc below a limit of 256,
+// divisors up to 2^15) against the plain division: every n below 256 d for
+// small divisors, the edges n = 256 d - 1 and q d +- 1 and random n for
+// every other d.
 TEST(WallfollowArith, UdivQ8EqualsThePlainDivision) {
   Rng g(31);
-  for (uint32_t d = 1; d <= 65535u; ++d) {
+  for (uint32_t d = 1; d <= 32768u; ++d) {
     if (d <= 64u) {
       for (uint32_t n = 0; n < 256u * d; ++n)
         ASSERT_EQ(n / d, wf_arith_udiv_q8(n, static_cast<uint16_t>(d))) << n << " / " << d;
