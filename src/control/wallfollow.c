@@ -331,20 +331,28 @@ static wf_en_t wf_sincos(uint16_t az) {
 
 /* floor(mn * 2^13 / mx) for mn < mx <= 32768 (the udiv of (mn << 13) by
  * mx): 13 restoring steps, on a remainder below mx whose doubling never
- * carries out of 16 bits. */
+ * carries out of 16 bits; one step, then six pairs (a pair per loop pass
+ * halves the loop's count and branch). */
+#define WF_RATIO_STEP()        \
+  do {                         \
+    r = (uint16_t)(r << 1);    \
+    q = (uint16_t)(q << 1);    \
+    if (r >= mx) {             \
+      r = (uint16_t)(r - mx);  \
+      q |= 1u;                 \
+    }                          \
+  } while (0)
 static uint16_t wf_ratio_q13(uint16_t mn, uint16_t mx) {
   uint16_t r = mn, q = 0;
-  uint8_t k = 13;
+  uint8_t k = 6;
+  WF_RATIO_STEP();
   do {
-    r = (uint16_t)(r << 1);
-    q = (uint16_t)(q << 1);
-    if (r >= mx) {
-      r = (uint16_t)(r - mx);
-      q |= 1u;
-    }
+    WF_RATIO_STEP();
+    WF_RATIO_STEP();
   } while (--k);
   return q;
 }
+#undef WF_RATIO_STEP
 
 /* round(8 atan(j / 32)) in ddeg (Q3), j = 0..33: knots 1/32 apart in the
  * octant's ratio (steps 0..143), one past 45 deg for the interpolation up
@@ -435,7 +443,8 @@ static const wf_params_t wf_defaults WF_FLASH = {
     WF_DEFAULT_LOOP_LEAVE, /* loop_leave */
     WF_DEFAULT_SIDE_GUARD_MM, /* side_guard_mm */
     WF_DEFAULT_LEAVE_SPIN, /* leave_spin */
-    WF_DEFAULT_ALIGN_SPIN_MM /* align_spin_mm */
+    WF_DEFAULT_ALIGN_SPIN_MM, /* align_spin_mm */
+    WF_DEFAULT_BACK_MM /* back_mm */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -509,6 +518,7 @@ static const uint8_t wf_checks_b[] WF_FLASH = {
     WF_CK(blind_arc_mm, WF_CK_U16, WF_LO_0, 1000, WF_EPARAM_DISTANCE),
     WF_CK(side_guard_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(align_spin_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
+    WF_CK(back_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(blind_v2_mrad_s, WF_CK_U16, WF_LO_0, 10000, WF_EPARAM_SPEED),
     WF_CK(goal, WF_CK_U8, WF_LO_0, WF_POINT_GOAL ? WF_GOAL_LINE : WF_GOAL_AREA, WF_EPARAM_GOAL),
     WF_SPEED_CK(turn_v2_mrad_s, WF_LO_1)};
@@ -565,8 +575,12 @@ int wf_params_check(const wf_params_t *p) {
 
 /* ------------------------------------------------------------ outputs */
 
-void wf_output_stop(wf_output_t *out) {
-  if (!out) return;
+/* The safe output's fields (wf_output_stop; inline at wf_step's start,
+ * which every tick runs). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void wf_stop_fields(wf_output_t *out) {
   out->left_pulse_us = WF_STOP_PULSE_US;
   out->right_pulse_us = WF_STOP_PULSE_US;
   out->step = WF_STEP_STOPPED;
@@ -574,6 +588,11 @@ void wf_output_stop(wf_output_t *out) {
   out->e_k_mm = 0;
   out->v1_mrad_s = 0;
   out->v2_mrad_s = 0;
+}
+
+void wf_output_stop(wf_output_t *out) {
+  if (!out) return;
+  wf_stop_fields(out);
 }
 
 /* x saturated to int16 (the high word is the sign extension of the low
@@ -1212,6 +1231,21 @@ static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
   }
 }
 
+/* A turn on the spot at turn_v2 away from the obstacle, or straight back
+ * at step2_v1 while U1 or U2 is closer than back_mm (on the nearer echo,
+ * the threshold as wf_init's; only on a turn's ticks, so not kept). */
+static void wf_spin(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                    uint8_t step, wf_output_t *out) {
+  uint16_t a = in->echo_us[WF_U1], b = in->echo_us[WF_U2];
+  int16_t v1 = 0, v2 = p->turn_v2_mrad_s; /* 1..10000 (checked) */
+  if (p->wall_side != WF_SIDE_RIGHT) v2 = (int16_t)-v2;
+  if (p->back_mm && (a < b ? a : b) < wf_echo_for(p->back_mm, p->echo_us_per_cm)) {
+    v1 = (int16_t)-p->step2_v1_mrad_s; /* 0..10000 (checked) */
+    v2 = 0;
+  }
+  wf_drive(s, p, v1, v2, (uint8_t)(step | WF_CENTRE), out);
+}
+
 /* Step 2's turn (Table 1: v1 = step2_v1, v2 = step2_v2 away from the
  * obstacle), or, with an edge close ahead (front guard) or after a hit
  * within align_spin_mm, the same turn on the spot at turn_v2. */
@@ -1219,8 +1253,7 @@ static void wf_turn_away(wf_state_t *s, const wf_params_t *p, const wf_input_t *
                          int32_t v1, uint8_t step, wf_output_t *out) {
   if ((p->front_guard_mm && wf_front_close(s, in)) ||
       ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg))
-    wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s, (uint8_t)(step | WF_CENTRE),
-             out);
+    wf_spin(s, p, in, step, out);
   else
     wf_drive(s, p, v1, wf_turn_sign(p) * (int32_t)p->step2_v2_mrad_s, step, out);
 }
@@ -1459,8 +1492,7 @@ static void wf_step_follow(wf_state_t *s, const wf_params_t *p, const wf_input_t
    * two echoes would turn back into it). rise_count (Step 2's) counts the
    * ticks down. */
   if (p->front_guard_mm && wf_guard_hold(s, p, in, daz, front & rear)) {
-    wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
-             (uint8_t)(WF_STEP_FOLLOW | WF_CENTRE), out);
+    wf_spin(s, p, in, WF_STEP_FOLLOW, out);
   } else {
     wf_drive(s, p, p->step3_v1_mrad_s, v2, WF_STEP_FOLLOW, out);
   }
@@ -1516,11 +1548,20 @@ void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_outpu
   int16_t daz = 0;
   wf_goal_t g; /* point goal only (the area goal never reads it) */
   if (!out) return;
-  wf_output_stop(out);
+  wf_stop_fields(out);
   if (!s || !p || !in) return;
   if (!wf_input_valid(in)) return; /* safe stop, state untouched */
   if (s->step == WF_STEP_STOPPED || (s->flags & WF_F_BADPARAM)) return;
-  if (s->flags & WF_F_PREV_AZ) daz = wf_angle_diff(in->azimuth_ddeg, s->prev_az_ddeg);
+  if (s->flags & WF_F_PREV_AZ) { /* wf_angle_diff, its 16-bit path inline (az is valid) */
+    uint16_t prev = s->prev_az_ddeg;
+    if (prev < 3600u) {
+      daz = (int16_t)((int16_t)in->azimuth_ddeg - (int16_t)prev);
+      if (daz > 1800) daz = (int16_t)(daz - 3600);
+      if (daz <= -1800) daz = (int16_t)(daz + 3600);
+    } else {
+      daz = wf_angle_diff(in->azimuth_ddeg, prev);
+    }
+  }
   if (WF_HAS_POSE(p)) {
     wf_pose_update(s, p, in, daz);
     wf_to_target(s, &g);
