@@ -5,6 +5,16 @@
 
 #include "echorig/fw/board.h"
 
+/* Out of line and not cloned (GCC): a clone specialised on the static
+ * fw_app_t would take its pointer arguments' targets by value again. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define FW_OUTLINE __attribute__((noinline, noclone))
+#elif defined(__GNUC__)
+#define FW_OUTLINE __attribute__((noinline))
+#else
+#define FW_OUTLINE
+#endif
+
 #define SAT16_INC(x) do { if ((x) != 0xFFFFu) ++(x); } while (0)
 
 static uint8_t app_flags(const fw_app_t *a) {
@@ -17,23 +27,25 @@ static uint8_t app_flags(const fw_app_t *a) {
   return f;
 }
 
-/* At least d us since *since at this pass's clock read. Out of line (GCC):
- * each inline copy of the 32-bit subtract and compare costs the AVR
- * ~20 B more than a call (and no clone: a clone would take *since by
- * value, loaded at each call). */
-#if defined(__GNUC__)
-__attribute__((noinline, noclone))
-#endif
+/* At least d us since *since at this pass's clock read. Out of line: each
+ * inline copy of the 32-bit subtract and compare costs the AVR ~20 B more
+ * than a call. */
+FW_OUTLINE
 static int elapsed(const fw_app_t *a, const uint32_t *since, uint32_t d) {
   return a->now_us - *since >= d;
 }
 
 /* *t = this pass's clock read; out of line like elapsed. */
-#if defined(__GNUC__)
-__attribute__((noinline, noclone))
-#endif
+FW_OUTLINE
 static void stamp(const fw_app_t *a, uint32_t *t) {
   *t = a->now_us;
+}
+
+/* ++*n for the counters updated after the answer (steps, tx_frames): out
+ * of line, a call is smaller than the 32-bit increment of a static. */
+FW_OUTLINE
+static void count(uint32_t *n) {
+  ++*n;
 }
 
 uint32_t fw_app_stale_timeout_us(const fw_app_t *a) {
@@ -57,7 +69,7 @@ static void send(fw_app_t *a, const uint8_t *buf, uint16_t n) {
       done = (uint16_t)(done + board_serial_write(buf + done, (uint16_t)(n - done)));
     } while (done < n);
   }
-  ++a->st.tx_frames;
+  count(&a->st.tx_frames);
 }
 
 /* Encode a packed body as one frame and send it (one wire buffer on the
@@ -150,7 +162,7 @@ static void step(fw_app_t *a, const wf_input_t *in) {
 static void apply_servos(fw_app_t *a) {
   board_servo_set_us(a->last.out.left_pulse_us, a->last.out.right_pulse_us);
   a->st.last_tick = a->last.tick;
-  if (!a->pending_parts) ++a->st.steps;
+  if (!a->pending_parts) count(&a->st.steps);
 }
 
 static void data_arrived(fw_app_t *a) {

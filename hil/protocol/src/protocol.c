@@ -728,12 +728,23 @@ static const uint8_t reject_counter[] HIL_FLASH = {
     offsetof(hil_decoder_stats_t, version_errors), offsetof(hil_decoder_stats_t, type_errors),
     offsetof(hil_decoder_stats_t, length_errors)};
 
+/* ++*n out of line (GCC; the error path only): smaller than two inline
+ * 32-bit increments. */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((noinline, noclone))
+#elif defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static void inc32(uint32_t *n) {
+  ++*n;
+}
+
 static int reject(hil_decoder_t *d, uint8_t code) {
   uint8_t k = (uint8_t)(code - HIL_E_CRC);
   if (k >= sizeof reject_counter) k = HIL_E_FRAMING - HIL_E_CRC;
   d->last_error = code;
-  ++*(uint32_t *)(void *)((uint8_t *)&d->stats + HIL_FLASH_BYTE(reject_counter + k));
-  ++d->stats.resyncs;
+  inc32((uint32_t *)(void *)((uint8_t *)&d->stats + HIL_FLASH_BYTE(reject_counter + k)));
+  inc32(&d->stats.resyncs);
   return HIL_DEC_ERROR;
 }
 
