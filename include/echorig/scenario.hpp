@@ -201,8 +201,8 @@ struct ControllerConfig {
   double guard_turn_deg = 45.0;     // deg: Step 3's front-guard turn on the spot goes
                                     // on until the heading has turned this far since
                                     // U1/U2 last heard the edge; 0: the tick hold alone
-  bool lost_leave = true;           // Step 3 lost the wall: leave toward the
-                                    // target; false: safe stop (paper)
+  bool lost_leave = true;           // Step 3 lost the wall, or Step 4's turn past 180 deg:
+                                    // go on toward the target; false: safe stop (paper)
   bool loop_leave = true;           // point/line goals: once round the obstacle,
                                     // the hit-target line met again is a leave
                                     // even if not closer; false: off (Bug2)

@@ -1497,9 +1497,12 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
     if (wf_heading_reached(s, p, in->azimuth_ddeg, daz, goal)) {
       s->flags |= WF_F_DRIVE;
     } else if (s->turned_ddeg > WF_ALIGN_MAX_TURN_DDEG) {
-      wf_enter(s, WF_STEP_STOPPED);
-      wf_output_stop(out);
-      return;
+      if (!p->lost_leave) { /* the paper's core: a safe stop */
+        wf_enter(s, WF_STEP_STOPPED);
+        wf_output_stop(out);
+        return;
+      }
+      s->flags |= WF_F_DRIVE; /* the drive on turns toward the goal itself */
     } else if (p->front_guard_mm && p->goal == WF_GOAL_AREA && (ahead = wf_obstacle_ahead(s, in))) {
       wf_hit(s, p, ahead, g, out);
       return;

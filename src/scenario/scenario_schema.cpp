@@ -488,9 +488,10 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "ticks), so that a face ahead that U1/U2 lose past their specular limit comes "
         "within U3/U4's beam; 0: the 8-tick hold alone");
   t.add("lost_leave", &C::lost_leave, CodecPtr<bool>(std::make_shared<Boolean>()),
-        "Step 3 lost the wall (both side sonars silent for a whole turn or 300 ticks): go on "
-        "toward the target as after Step 4's turn (Eq. 6 again if the obstacle is still in "
-        "the way, bounded by max_hits); false: safe stop (the paper's core)");
+        "Step 3 lost the wall (both side sonars silent for a whole turn or 300 ticks), or "
+        "Step 4's turn went past 180 deg without the goal heading: go on toward the target as "
+        "after Step 4's turn (Eq. 6 again if the obstacle is still in the way, bounded by "
+        "max_hits); false: safe stop (the paper's core)");
   t.add("loop_leave", &C::loop_leave, CodecPtr<bool>(std::make_shared<Boolean>()),
         "point and line goals: once Step 3 has turned a whole circle round the obstacle "
         "without meeting the hit-target line closer to the target, leave where the target "

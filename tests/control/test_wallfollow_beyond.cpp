@@ -350,6 +350,29 @@ TEST_F(Beyond, Step4TurnsOnTheSpotWithLeaveSpin) {
   }
 }
 
+// Step 4's turn past 180 deg without reaching the goal heading (north,
+// turning left from just left of it: the long way round): with lost_leave
+// the drive on toward the target (the heading hold), else the safe stop.
+TEST_F(Beyond, Step4TurnPastHalfACircleDrivesOnWithLostLeave) {
+  for (uint8_t lost : {uint8_t{1}, uint8_t{0}}) {
+    p.lost_leave = lost;
+    init();
+    s.step = WF_STEP_LEAVE;
+    uint16_t az = 3550;  // 5 deg left of north; the turn goes left (away)
+    wf_output_t o{};
+    for (int k = 0; k < 200 && s.step == WF_STEP_LEAVE && !(s.flags & 0x04u); ++k) {
+      o = step(input(az));
+      az = static_cast<uint16_t>((az + 3600 - 20) % 3600);  // 2 deg a tick, left
+    }
+    EXPECT_EQ(s.step, lost ? WF_STEP_LEAVE : WF_STEP_STOPPED) << int{lost};
+    if (lost) {  // driving on: the next tick is the heading hold / scan forward
+      o = step(input(az));
+      EXPECT_EQ(o.step, WF_STEP_LEAVE);
+      EXPECT_EQ(o.v1_mrad_s, p.step1_v1_mrad_s);
+    }
+  }
+}
+
 // Step 2 after a hit by one beam at 9 cm (a vertex heard late, inside the
 // front guard): with align_spin the turn is on the spot at turn_v2 until
 // guard_turn_ddeg of turning, then Step 2's forward arc; with align_spin 0

@@ -134,10 +134,13 @@ typedef struct {
                                  (the two beams leave the faces 35-55 deg
                                  off the heading unheard); 0..1800, 0 = the
                                  tick hold alone */
-  uint8_t lost_leave;         /* Step 3 lost the wall (WF_LOST_*): nonzero =
-                                 go on toward the target as after Step 4's
-                                 turn (Eq. 6 starts over if the obstacle is
-                                 still in the way); 0 = safe stop (paper) */
+  uint8_t lost_leave;         /* Step 3 lost the wall (WF_LOST_*), or Step 4's
+                                 turn went past WF_ALIGN_MAX_TURN_DDEG
+                                 without the goal heading: nonzero = go on
+                                 toward the target as after Step 4's turn
+                                 (the drive on turns toward it; Eq. 6 starts
+                                 over if the obstacle is still in the way);
+                                 0 = safe stop (paper) */
   uint8_t loop_leave;         /* pose goals: once Step 3 has turned a whole
                                  circle without meeting the H-T line closer
                                  to T, leave where T lies square to the
@@ -242,7 +245,11 @@ typedef struct {
  * (v1, v2) toward target_az (the sign that turns away from the obstacle)
  * until within the window or crossed, then drive as in Step 1 (heading hold)
  * with step still 4; U1 and U2 < safe_D again -> HIT, Step 2 (a new
- * obstacle is followed the same way).
+ * obstacle is followed the same way). A turn of more than
+ * WF_ALIGN_MAX_TURN_DDEG without the goal heading (the point goal's bearing
+ * just on the obstacle's side of the heading at the leave, the turn going
+ * the long way round) -> WF_STEP_STOPPED, or with lost_leave on the drive
+ * on.
  *
  * Obstacle on the left: everything is mirrored, Eq. 5 included: v1 is then
  * the right wheel and left = v1 - (2b/r) v2, so the run is the mirror image

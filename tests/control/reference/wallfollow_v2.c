@@ -1055,6 +1055,8 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
     s->turned_ddeg = wf_add_turn(s->turned_ddeg, daz);
     if (wf_heading_reached(s, p, in->azimuth_ddeg, goal)) {
       s->flags |= WF_F_DRIVE;
+    } else if (s->turned_ddeg > WF_ALIGN_MAX_TURN_DDEG && p->lost_leave) {
+      s->flags |= WF_F_DRIVE; /* (later behaviour) the drive on, as in the core */
     } else if (s->turned_ddeg > WF_ALIGN_MAX_TURN_DDEG) {
       wf_enter(s, WF_STEP_STOPPED);
       wf_output_stop(out);
