@@ -331,20 +331,28 @@ static wf_en_t wf_sincos(uint16_t az) {
 
 /* floor(mn * 2^13 / mx) for mn < mx <= 32768 (the udiv of (mn << 13) by
  * mx): 13 restoring steps, on a remainder below mx whose doubling never
- * carries out of 16 bits. */
+ * carries out of 16 bits; one step, then six pairs (a pair per loop pass
+ * halves the loop's count and branch). */
+#define WF_RATIO_STEP()        \
+  do {                         \
+    r = (uint16_t)(r << 1);    \
+    q = (uint16_t)(q << 1);    \
+    if (r >= mx) {             \
+      r = (uint16_t)(r - mx);  \
+      q |= 1u;                 \
+    }                          \
+  } while (0)
 static uint16_t wf_ratio_q13(uint16_t mn, uint16_t mx) {
   uint16_t r = mn, q = 0;
-  uint8_t k = 13;
+  uint8_t k = 6;
+  WF_RATIO_STEP();
   do {
-    r = (uint16_t)(r << 1);
-    q = (uint16_t)(q << 1);
-    if (r >= mx) {
-      r = (uint16_t)(r - mx);
-      q |= 1u;
-    }
+    WF_RATIO_STEP();
+    WF_RATIO_STEP();
   } while (--k);
   return q;
 }
+#undef WF_RATIO_STEP
 
 /* round(8 atan(j / 32)) in ddeg (Q3), j = 0..33: knots 1/32 apart in the
  * octant's ratio (steps 0..143), one past 45 deg for the interpolation up
@@ -567,8 +575,12 @@ int wf_params_check(const wf_params_t *p) {
 
 /* ------------------------------------------------------------ outputs */
 
-void wf_output_stop(wf_output_t *out) {
-  if (!out) return;
+/* The safe output's fields (wf_output_stop; inline at wf_step's start,
+ * which every tick runs). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void wf_stop_fields(wf_output_t *out) {
   out->left_pulse_us = WF_STOP_PULSE_US;
   out->right_pulse_us = WF_STOP_PULSE_US;
   out->step = WF_STEP_STOPPED;
@@ -576,6 +588,11 @@ void wf_output_stop(wf_output_t *out) {
   out->e_k_mm = 0;
   out->v1_mrad_s = 0;
   out->v2_mrad_s = 0;
+}
+
+void wf_output_stop(wf_output_t *out) {
+  if (!out) return;
+  wf_stop_fields(out);
 }
 
 /* x saturated to int16 (the high word is the sign extension of the low
@@ -1534,11 +1551,20 @@ void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_outpu
   int16_t daz = 0;
   wf_goal_t g; /* point goal only (the area goal never reads it) */
   if (!out) return;
-  wf_output_stop(out);
+  wf_stop_fields(out);
   if (!s || !p || !in) return;
   if (!wf_input_valid(in)) return; /* safe stop, state untouched */
   if (s->step == WF_STEP_STOPPED || (s->flags & WF_F_BADPARAM)) return;
-  if (s->flags & WF_F_PREV_AZ) daz = wf_angle_diff(in->azimuth_ddeg, s->prev_az_ddeg);
+  if (s->flags & WF_F_PREV_AZ) { /* wf_angle_diff, its 16-bit path inline (az is valid) */
+    uint16_t prev = s->prev_az_ddeg;
+    if (prev < 3600u) {
+      daz = (int16_t)((int16_t)in->azimuth_ddeg - (int16_t)prev);
+      if (daz > 1800) daz = (int16_t)(daz - 3600);
+      if (daz <= -1800) daz = (int16_t)(daz + 3600);
+    } else {
+      daz = wf_angle_diff(in->azimuth_ddeg, prev);
+    }
+  }
   if (WF_HAS_POSE(p)) {
     wf_pose_update(s, p, in, daz);
     wf_to_target(s, &g);

@@ -1,6 +1,8 @@
 /* echorig firmware application (see fw_app.h). Portable C99. */
 #include "echorig/fw/fw_app.h"
 
+#include <stddef.h>
+
 #include "echorig/fw/board.h"
 
 #define SAT16_INC(x) do { if ((x) != 0xFFFFu) ++(x); } while (0)
@@ -13,6 +15,25 @@ static uint8_t app_flags(const fw_app_t *a) {
   f |= HIL_FLAG_ROBOT_MODE;
 #endif
   return f;
+}
+
+/* At least d us since *since at this pass's clock read. Out of line (GCC):
+ * each inline copy of the 32-bit subtract and compare costs the AVR
+ * ~20 B more than a call (and no clone: a clone would take *since by
+ * value, loaded at each call). */
+#if defined(__GNUC__)
+__attribute__((noinline, noclone))
+#endif
+static int elapsed(const fw_app_t *a, const uint32_t *since, uint32_t d) {
+  return a->now_us - *since >= d;
+}
+
+/* *t = this pass's clock read; out of line like elapsed. */
+#if defined(__GNUC__)
+__attribute__((noinline, noclone))
+#endif
+static void stamp(const fw_app_t *a, uint32_t *t) {
+  *t = a->now_us;
 }
 
 uint32_t fw_app_stale_timeout_us(const fw_app_t *a) {
@@ -63,7 +84,7 @@ static void send_boot(fw_app_t *a) {
   b.stale_timeout_ms = t > 0xFFFFu ? 0xFFFFu : (uint16_t)t;
   b.uptime_ms = a->up_ms;
   send_body(a, HIL_T_BOOT, body, hil_pack_boot(&b, body));
-  a->last_boot_us = a->now_us;
+  stamp(a, &a->last_boot_us);
 }
 
 static void send_status(fw_app_t *a) {
@@ -72,7 +93,7 @@ static void send_status(fw_app_t *a) {
   a->st.step = a->wf.step;
   a->st.flags = (uint8_t)((a->st.flags & HIL_FLAG_PARAMS_SET) | app_flags(a));
   send_body(a, HIL_T_STATUS, body, hil_pack_status(&a->st, body));
-  a->last_status_us = a->now_us;
+  stamp(a, &a->last_status_us);
 }
 
 static void send_error(fw_app_t *a, uint8_t code, uint8_t detail) {
@@ -133,7 +154,7 @@ static void apply_servos(fw_app_t *a) {
 }
 
 static void data_arrived(fw_app_t *a) {
-  a->last_data_us = a->now_us;
+  stamp(a, &a->last_data_us);
   a->ever_data = 1;
   a->stale = 0;
 }
@@ -176,6 +197,12 @@ static void on_sensor(fw_app_t *a, const hil_frame_t *f) {
 }
 #endif
 
+typedef char fw_part_bits[FW_PART_SCALARS == 1u << HIL_PARAMS_SCALARS &&
+                                  FW_PART_LEFT == 1u << HIL_PARAMS_LEFT &&
+                                  FW_PART_RIGHT == 1u << HIL_PARAMS_RIGHT
+                              ? 1
+                              : -1];
+
 static void on_params(fw_app_t *a, const hil_frame_t *f) {
   hil_link_params_t link;
   uint8_t part = 0xFF;
@@ -187,44 +214,37 @@ static void on_params(fw_app_t *a, const hil_frame_t *f) {
     send_ack(a, part, (uint8_t)rc, 0);
     return;
   }
-  switch (part) {
-    case HIL_PARAMS_SCALARS: a->pending_parts |= FW_PART_SCALARS; break;
-    case HIL_PARAMS_LEFT: a->pending_parts |= FW_PART_LEFT; break;
-    case HIL_PARAMS_RIGHT: a->pending_parts |= FW_PART_RIGHT; break;
-    case HIL_PARAMS_EXT: a->pending_parts |= FW_PART_EXT; break;
-    case HIL_PARAMS_LINK:
-      if (link.period_ms < 10u || link.period_ms > 1000u ||
-          link.stale_periods < 1u) {
-        send_ack(a, part, HIL_E_VALUE, 0);
-        return;
-      }
-      a->period_ms = link.period_ms;
-      a->stale_periods = link.stale_periods;
-      break;
-    case HIL_PARAMS_APPLY: {
-      int chk;
-      if ((a->pending_parts & FW_PART_REQUIRED) != FW_PART_REQUIRED) {
-        send_ack(a, part, HIL_E_PARAMS_INCOMPLETE, a->pending_parts);
-        return;
-      }
-      a->pending_parts = 0;
-      chk = wf_params_check(&a->params);
-      if (chk != WF_OK) {
-        /* back to the defaults, PARAMS_SET clear */
-        wf_params_default(&a->params);
-        wf_init(&a->wf, &a->params);
-        a->st.flags = (uint8_t)(a->st.flags & ~HIL_FLAG_PARAMS_SET);
-        send_ack(a, part, HIL_E_PARAMS_INVALID, (uint8_t)chk);
-        return;
-      }
-      wf_init(&a->wf, &a->params);
-      a->have_last = 0; /* a new run: any tick is new */
-      a->st.flags |= HIL_FLAG_PARAMS_SET;
-      break;
-    }
-    default:
-      send_ack(a, part, HIL_E_VALUE, 0);
+  /* hil_unpack_params accepts the parts SCALARS..APPLY only, and LINK's
+   * values only in their range */
+  if (part == HIL_PARAMS_LINK) {
+    a->period_ms = link.period_ms;
+    a->stale_periods = link.stale_periods;
+  } else if (part == HIL_PARAMS_APPLY) {
+    int chk;
+    if ((a->pending_parts & FW_PART_REQUIRED) != FW_PART_REQUIRED) {
+      send_ack(a, part, HIL_E_PARAMS_INCOMPLETE, a->pending_parts);
       return;
+    }
+    a->pending_parts = 0;
+    chk = wf_params_check(&a->params);
+    if (chk != WF_OK) {
+      /* back to the defaults, PARAMS_SET clear */
+      wf_params_default(&a->params);
+      wf_init(&a->wf, &a->params);
+      a->st.flags = (uint8_t)(a->st.flags & ~HIL_FLAG_PARAMS_SET);
+      send_ack(a, part, HIL_E_PARAMS_INVALID, (uint8_t)chk);
+      return;
+    }
+    wf_init(&a->wf, &a->params);
+    a->have_last = 0; /* a new run: any tick is new */
+    a->st.flags |= HIL_FLAG_PARAMS_SET;
+  } else if (part <= HIL_PARAMS_RIGHT) { /* SCALARS, LEFT, RIGHT: bits 0..2 */
+    a->pending_parts = (uint8_t)(a->pending_parts | (1u << part));
+  } else if (part == HIL_PARAMS_EXT) {
+    a->pending_parts |= FW_PART_EXT;
+  } else {
+    send_ack(a, part, HIL_E_VALUE, 0);
+    return;
   }
   if (a->pending_parts) a->st.flags = (uint8_t)(a->st.flags & ~HIL_FLAG_PARAMS_SET);
   send_ack(a, part, HIL_OK, 0);
@@ -264,13 +284,29 @@ static uint16_t sat16(uint32_t x) {
   return x > 0xFFFFu ? (uint16_t)0xFFFFu : (uint16_t)x;
 }
 
+/* The decoder's five rejection counters and STATUS's, in the same order. */
+#define FW_DEC_ERR(i) \
+  (offsetof(hil_decoder_stats_t, crc_errors) + (i) * sizeof(uint32_t))
+#define FW_ST_ERR(i) (offsetof(hil_status_t, crc_errors) + (i) * sizeof(uint16_t))
+typedef char fw_err_counters_in_order[
+    FW_DEC_ERR(4) == offsetof(hil_decoder_stats_t, length_errors) &&
+    FW_DEC_ERR(1) == offsetof(hil_decoder_stats_t, framing_errors) &&
+    FW_DEC_ERR(2) == offsetof(hil_decoder_stats_t, version_errors) &&
+    FW_DEC_ERR(3) == offsetof(hil_decoder_stats_t, type_errors) &&
+    FW_ST_ERR(4) == offsetof(hil_status_t, length_errors) &&
+    FW_ST_ERR(1) == offsetof(hil_status_t, framing_errors) &&
+    FW_ST_ERR(2) == offsetof(hil_status_t, version_errors) &&
+    FW_ST_ERR(3) == offsetof(hil_status_t, type_errors) ? 1 : -1];
+
+/* crc, framing, version, type and length errors, saturated (one loop: five
+ * copies of the 32-bit load and call cost ~100 B of flash more). */
 static void sync_decoder_stats(fw_app_t *a) {
-  const hil_decoder_stats_t *d = &a->dec.stats;
-  a->st.crc_errors = sat16(d->crc_errors);
-  a->st.framing_errors = sat16(d->framing_errors);
-  a->st.version_errors = sat16(d->version_errors);
-  a->st.type_errors = sat16(d->type_errors);
-  a->st.length_errors = sat16(d->length_errors);
+  const uint8_t *d = (const uint8_t *)&a->dec.stats;
+  uint8_t *st = (uint8_t *)&a->st;
+  uint8_t i;
+  for (i = 0; i < 5u; ++i)
+    *(uint16_t *)(void *)(st + FW_ST_ERR(i)) =
+        sat16(*(const uint32_t *)(const void *)(d + FW_DEC_ERR(i)));
 }
 
 /* Decode what has arrived, at most FW_RX_BUDGET bytes per main-loop pass:
@@ -302,32 +338,30 @@ static void read_link(fw_app_t *a) {
 }
 
 static void update_clock(fw_app_t *a) {
-  uint32_t d;
+  uint32_t d, ms = 0;
+  uint16_t r;
   a->now_us = board_micros();
   d = a->now_us - a->prev_us;
   a->prev_us = a->now_us;
   if (d >= 60000u) { /* rare (long stall): one division */
-    a->up_ms += d / 1000u;
+    ms = d / 1000u;
     d %= 1000u;
   }
   /* usual case, d < 60 ms: no 32-bit division on the AVR; the ms are
    * counted in registers (the loop runs once per ms since the last pass,
-   * tens of times when the loop slept) and stored once */
-  {
-    uint16_t r = (uint16_t)(a->up_rem_us + (uint16_t)d);
-    uint8_t ms = 0;
-    while (r >= 1000u) {
-      r = (uint16_t)(r - 1000u);
-      ++ms;
-    }
-    a->up_rem_us = r;
-    a->up_ms += ms;
+   * tens of times when the loop slept) and uptime is stored once */
+  r = (uint16_t)(a->up_rem_us + (uint16_t)d);
+  while (r >= 1000u) {
+    r = (uint16_t)(r - 1000u);
+    ++ms;
   }
+  a->up_rem_us = r;
+  a->up_ms += ms;
 }
 
 static void check_stale(fw_app_t *a) {
   if (a->stale || !a->ever_data) return;
-  if (a->now_us - a->last_data_us >= fw_app_stale_timeout_us(a)) {
+  if (elapsed(a, &a->last_data_us, fw_app_stale_timeout_us(a))) {
     a->stale = 1;
     stop_servos();
     SAT16_INC(a->st.stale_stops);
@@ -389,7 +423,7 @@ void fw_app_init(fw_app_t *a, uint8_t board_kind) {
   a->overruns_seen = board_serial_overruns();
   a->now_us = board_micros();
   a->prev_us = a->now_us;
-  a->last_status_us = a->now_us;
+  stamp(a, &a->last_status_us);
   /* the first HELLO is answered at once */
   a->last_hello_us = (uint32_t)(a->now_us - (uint32_t)FW_HELLO_MIN_INTERVAL_US);
 #if ECHORIG_FW_ROBOT
@@ -422,14 +456,14 @@ void fw_app_poll(fw_app_t *a) {
    * HELLO inside it is answered when it has passed: one BOOT for any number
    * of HELLOs in between, so a HELLO flood can neither saturate the TX line
    * nor starve the loop); else every FW_BOOT_REPEAT_US until PARAMS apply */
-  if (a->hello_pending ? a->now_us - a->last_hello_us >= FW_HELLO_MIN_INTERVAL_US
+  if (a->hello_pending ? elapsed(a, &a->last_hello_us, FW_HELLO_MIN_INTERVAL_US)
                        : (!(a->st.flags & HIL_FLAG_PARAMS_SET) &&
-                          a->now_us - a->last_boot_us >= FW_BOOT_REPEAT_US)) {
-    if (a->hello_pending) a->last_hello_us = a->now_us;
+                          elapsed(a, &a->last_boot_us, FW_BOOT_REPEAT_US))) {
+    if (a->hello_pending) stamp(a, &a->last_hello_us);
     a->hello_pending = 0;
     send_boot(a);
   }
-  if (a->now_us - a->last_status_us >= FW_STATUS_PERIOD_US) send_status(a);
+  if (elapsed(a, &a->last_status_us, FW_STATUS_PERIOD_US)) send_status(a);
 }
 
 uint32_t fw_app_idle_budget_us(const fw_app_t *a) {
