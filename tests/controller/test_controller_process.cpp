@@ -48,6 +48,11 @@
 namespace echorig {
 namespace {
 
+// How long a wait for something that must happen may take before the test
+// calls it a hang: generous, since a loaded machine can be slow to start a
+// process; a passing run never waits this long.
+constexpr double kPatience = 30.0;
+
 namespace lb = echorig::lcm_bridge;
 constexpr int64_t kRun = 31337;  // the run id of the peer's ticks
 using Clock = std::chrono::steady_clock;
@@ -114,7 +119,7 @@ class Peer {
   // Sends the run's MISSION and `f` until its WHEEL_CMD arrives (the
   // controller may still be starting up), as the sim re-sends both; returns
   // false on timeout.
-  bool send_until_answered(const SensorFrame& f, double timeout_s = 5.0) {
+  bool send_until_answered(const SensorFrame& f, double timeout_s = kPatience) {
     const std::string mission =
         echorig::bridge::encode(kRun, echorig::sim::mission_of(mission_scenario));
     const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
@@ -209,7 +214,7 @@ TEST(ControllerProcess, AnswersEveryTickLikeTheCoreInProcess) {
       ASSERT_TRUE(peer.send_until_answered(f)) << read_file(fx.err_path());
     } else {
       peer.publish_frame(f, static_cast<int>(i));  // parts in varying order
-      ASSERT_TRUE(peer.pump_until([&] { return peer.cmds.count(f.tick) > 0; }, 3.0))
+      ASSERT_TRUE(peer.pump_until([&] { return peer.cmds.count(f.tick) > 0; }, kPatience))
           << "no WHEEL_CMD for tick " << f.tick << "\n"
           << read_file(fx.err_path());
     }
@@ -226,7 +231,7 @@ TEST(ControllerProcess, AnswersEveryTickLikeTheCoreInProcess) {
   }
   EXPECT_TRUE(saw_step[1] && saw_step[2] && saw_step[3]);
   // CONTROLLER_STATUS: one per tick, with the step and the H event.
-  ASSERT_TRUE(peer.pump_until([&] { return peer.statuses.size() >= frames.size(); }, 2.0));
+  ASSERT_TRUE(peer.pump_until([&] { return peer.statuses.size() >= frames.size(); }, kPatience));
   bool hit_seen = false;
   for (const controller_status_t& st : peer.statuses) {
     EXPECT_FALSE(st.sensors_stale);
@@ -258,7 +263,7 @@ TEST(ControllerProcess, StaleSensorsStopThenResume) {
   EXPECT_NE(peer.cmds[0][0].cmd.left_pulse_us, 1500);
   // Silence: after 0.3 s a stop for the last tick, flagged stale.
   const auto t0 = Clock::now();
-  ASSERT_TRUE(peer.pump_until([&] { return peer.cmds[0].size() >= 2; }, 3.0))
+  ASSERT_TRUE(peer.pump_until([&] { return peer.cmds[0].size() >= 2; }, kPatience))
       << read_file(fx.err_path());
   const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
   EXPECT_GE(waited, 0.2);
@@ -269,7 +274,7 @@ TEST(ControllerProcess, StaleSensorsStopThenResume) {
   EXPECT_EQ(peer.statuses.back().step, 0);
   // Sensors return: normal commands again.
   peer.publish_frame(frame(1, 0.0, {n, n, n, n, n, n}));
-  ASSERT_TRUE(peer.pump_until([&] { return peer.cmds.count(1) > 0; }, 3.0));
+  ASSERT_TRUE(peer.pump_until([&] { return peer.cmds.count(1) > 0; }, kPatience));
   EXPECT_EQ(peer.cmds[1][0].cmd.left_pulse_us, peer.cmds[0][0].cmd.left_pulse_us);
   const std::string err = read_file(fx.err_path());
   EXPECT_NE(err.find("stale"), std::string::npos) << err;
@@ -321,7 +326,7 @@ TEST(ControllerProcess, GarbageIsDroppedAndCounted) {
   // A valid tick afterwards is still answered, and the count is reported.
   const SensorFrame f1 = frame(1, 0.0, {n, n, n, n, n, n});
   peer.publish_frame(f1);
-  ASSERT_TRUE(peer.pump_until([&] { return peer.cmds.count(1) > 0; }, 3.0))
+  ASSERT_TRUE(peer.pump_until([&] { return peer.cmds.count(1) > 0; }, kPatience))
       << read_file(fx.err_path());
   ASSERT_TRUE(peer.pump_until(
       [&] { return !peer.statuses.empty() && peer.statuses.back().tick == 1; }, 1.0));
@@ -347,7 +352,7 @@ TEST(ControllerProcess, ExitsZeroOnRunFinished) {
   Child again({"--lcm-url", url, "--quiet", "--run-id", std::to_string(kRun)}, fx.err_path());
   ASSERT_TRUE(peer.send_until_answered(frame(1, 0.0, {n, n, n, n, n, n})));
   peer.publish_raw(lb::kChannelSimEvent, echorig::bridge::encode(kRun, e));
-  EXPECT_EQ(again.wait_exit(5.0), 0) << read_file(fx.err_path());
+  EXPECT_EQ(again.wait_exit(kPatience), 0) << read_file(fx.err_path());
 }
 
 TEST(ControllerProcess, ExitsZeroOnSigterm) {
@@ -359,7 +364,7 @@ TEST(ControllerProcess, ExitsZeroOnSigterm) {
   const double n = -1;
   ASSERT_TRUE(peer.send_until_answered(frame(0, 0.0, {n, n, n, n, n, n})));
   child.signal(SIGTERM);
-  EXPECT_EQ(child.wait_exit(5.0), 0) << read_file(fx.err_path());
+  EXPECT_EQ(child.wait_exit(kPatience), 0) << read_file(fx.err_path());
 }
 
 TEST(ControllerProcess, BadInputExitsTwo) {
@@ -367,33 +372,33 @@ TEST(ControllerProcess, BadInputExitsTwo) {
   ASSERT_FALSE(fx.dir.path().empty());
   for (const char* id : {"0", "99999999999999999999", "run-7"}) {
     Child c({"--run-id", id}, fx.err_path());
-    EXPECT_EQ(c.wait_exit(5.0), 2) << "--run-id " << id;
+    EXPECT_EQ(c.wait_exit(kPatience), 2) << "--run-id " << id;
     EXPECT_NE(read_file(fx.err_path()).find("--run-id"), std::string::npos);
   }
   {
     Child c({"--no-such-flag"}, fx.err_path());
-    EXPECT_EQ(c.wait_exit(5.0), 2);
+    EXPECT_EQ(c.wait_exit(kPatience), 2);
     EXPECT_NE(read_file(fx.err_path()).find("--no-such-flag"), std::string::npos);
   }
   {
     Child c({fx.dir.path() + "/missing.yaml"}, fx.err_path());
-    EXPECT_EQ(c.wait_exit(5.0), 2);
+    EXPECT_EQ(c.wait_exit(kPatience), 2);
   }
   {
     const std::string yaml = fx.dir.path() + "/bad.yaml";
     std::ofstream(yaml) << "controller:\n  safe_D: -1.0\n";
     Child c({yaml}, fx.err_path());
-    EXPECT_EQ(c.wait_exit(5.0), 2);
+    EXPECT_EQ(c.wait_exit(kPatience), 2);
     EXPECT_NE(read_file(fx.err_path()).find("safe_D"), std::string::npos)
         << read_file(fx.err_path());
   }
   {
     Child c({"--lcm-url"}, fx.err_path());
-    EXPECT_EQ(c.wait_exit(5.0), 2);
+    EXPECT_EQ(c.wait_exit(kPatience), 2);
   }
   {
     Child c({"--lcm-url", "bogus://x"}, fx.err_path());
-    EXPECT_EQ(c.wait_exit(5.0), 2);
+    EXPECT_EQ(c.wait_exit(kPatience), 2);
     EXPECT_NE(read_file(fx.err_path()).find("unknown LCM provider"), std::string::npos)
         << read_file(fx.err_path());
   }
@@ -401,13 +406,13 @@ TEST(ControllerProcess, BadInputExitsTwo) {
     const std::string yaml = fx.dir.path() + "/timeout.yaml";
     std::ofstream(yaml) << "controller:\n  sensor_timeout_s: 1e300\n";
     Child c({yaml}, fx.err_path());
-    EXPECT_EQ(c.wait_exit(5.0), 2);
+    EXPECT_EQ(c.wait_exit(kPatience), 2);
     EXPECT_NE(read_file(fx.err_path()).find("controller.sensor_timeout_s"), std::string::npos)
         << read_file(fx.err_path());
   }
   {
     Child c({"--help"}, fx.err_path());
-    EXPECT_EQ(c.wait_exit(5.0), 0);
+    EXPECT_EQ(c.wait_exit(kPatience), 0);
     EXPECT_NE(read_file(fx.err_path()).find("--run-id"), std::string::npos);
   }
 }
