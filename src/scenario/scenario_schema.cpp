@@ -443,7 +443,7 @@ CodecPtr<Scenario> servos_table() {
 // Beyond the paper (docs/paper-reproduction.md): each has a value that gives
 // the paper's behaviour back, named in its help. Bounds: the core's uint16
 // mm / ddeg / mrad/s fields (wallfollow.h).
-void add_beyond_paper_rows(Table<ControllerConfig>& t) {
+void add_gate_guard_goal_rows(Table<ControllerConfig>& t) {
   using C = ControllerConfig;
   t.add("gate_margin", &C::gate_margin, number("m", closed(-1.0, 4.0)),
         "Steps 2-3 take a side reading beyond safe_D + gate_margin as no echo (a room wall, "
@@ -473,6 +473,10 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "uint16 mm)");
   t.add("turn_v2", &C::turn_v2, speed_row(0.001),
         "|v2| of a turn on the spot (front guard; point goal: toward the point)");
+}
+
+void add_scan_follow_leave_rows(Table<ControllerConfig>& t) {
+  using C = ControllerConfig;
   t.add("scan_deg", &C::scan_deg, number("deg", closed(0.0, 90.0)),
         "Steps 1 and 4's drive on swing the heading +-scan_deg about the goal heading at "
         "step2_v2, so that the forward and side sonars see faces met obliquely; 0: off (the "
@@ -517,6 +521,12 @@ void add_beyond_paper_rows(Table<ControllerConfig>& t) {
         "after a near hit) with U1 or U2 closer than this drives straight back at step2_v1 "
         "instead: the body's front corners sweep forward in the turn, and the way the robot "
         "came is clear; 0: off (the turn)");
+}
+
+// The rows in the order docs/scenario-keys.md lists them.
+void add_beyond_paper_rows(Table<ControllerConfig>& t) {
+  add_gate_guard_goal_rows(t);
+  add_scan_follow_leave_rows(t);
   t.rule("gate_margin < 0 or safe_D + gate_margin <= 4 m (the core's gate in uint16 mm)",
          [](const Checker& c, const std::string& k, const ControllerConfig& cc) {
            if (cc.gate_margin >= 0.0 && !(cc.safe_D + cc.gate_margin <= 4.0))
