@@ -15,6 +15,10 @@
 #define WF_F_E_PREV 0x02u   /* e_prev_mm holds e_{k-1} of a valid echo */
 #define WF_F_DRIVE 0x04u    /* Step 4: the 90-degree turn is done, driving on */
 #define WF_F_BADPARAM 0x08u /* wf_init saw bad params: stay stopped */
+#define WF_F_POSE 0x10u     /* pose goals: wf_step_output decided this tick,
+                               wf_step_update owes its dead reckoning */
+#define WF_F_HIT_H 0x20u    /* pose goals: a hit this tick, wf_step_update
+                               records H from the pose through this tick */
 
 #define WF_NONE16 0xFFFFu
 #define WF_HIT_SPIN 0x20u /* = WF_G_SPIN (flags2), from wf_obstacle_ahead */
@@ -853,6 +857,9 @@ static int wf_side_close(const wf_state_t *s, const wf_params_t *p, const wf_inp
 #define WF_G_BLIND_HOLD 0x10u /* Step 3: the front guard fired while both
                                  side sonars were silent */
 #define WF_G_SPIN WF_HIT_SPIN /* Step 2: the hit was within align_spin_mm */
+#define WF_G_LINE 0x40u     /* Step 3 (pose goals): wf_line_met on the pose
+                               wf_step_update left (read by the next tick) */
+#define WF_G_ARRIVE 0x80u   /* point goal: that pose is within tolerance */
 
 static void wf_enter(wf_state_t *s, uint8_t step) {
   s->step = step;
@@ -909,6 +916,8 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   wf_curve_slopes(&p->left, &p->right, s->slope_q16);
 }
 
+static void wf_view(wf_state_t *s, const wf_params_t *p);
+
 void wf_init(wf_state_t *s, const wf_params_t *p) {
   uint8_t i, *b;
   if (!s) return;
@@ -921,6 +930,7 @@ void wf_init(wf_state_t *s, const wf_params_t *p) {
     return;
   }
   wf_derive(s, p);
+  if (WF_HAS_POSE(p)) wf_view(s, p); /* the first decision's, from the start */
 }
 
 /* Turn sign that puts the obstacle on the wall side: right -> left turn. */
@@ -1036,49 +1046,40 @@ static void wf_pose_update(wf_state_t *s, const wf_params_t *p, const wf_input_t
   }
 }
 
-/* The point goal's view of one tick, computed once by wf_step after the
- * pose update: the estimated position (mm) and the target minus it; its
- * bearing once asked for (wf_goal_bearing) and its squared length where a
- * rule compares it (wf_goal_d2). */
+/* The pose goals' position of one tick (wf_step_update, after the pose
+ * update): the estimated position (mm) and the target minus it. */
 typedef struct {
   int16_t x_mm, y_mm;
   int16_t dx, dy; /* |.| < 2 WF_POINT_MAX_MM */
-  uint16_t bearing; /* of (dx, dy) once asked for (wf_goal_bearing), else WF_NONE16 */
-} wf_goal_t;
+} wf_pos_t;
 
-static void wf_to_target(const wf_state_t *s, wf_goal_t *g) {
+static void wf_to_target(const wf_state_t *s, wf_pos_t *g) {
   g->x_mm = wf_q10_mm(s->x_q10);
   g->y_mm = wf_q10_mm(s->y_q10);
   g->dx = (int16_t)(s->target_x_mm - g->x_mm);
   g->dy = (int16_t)(s->target_y_mm - g->y_mm);
-  g->bearing = WF_NONE16;
 }
 
 /* |dx| and |dy| both at most m: otherwise dx^2 + dy^2 > m^2, so a
  * comparison of the squared distance with m^2 needs no products. */
-static int wf_goal_within(const wf_goal_t *g, uint16_t m) {
+static int wf_goal_within(const wf_pos_t *g, uint16_t m) {
   return (uint16_t)(g->dx < 0 ? -g->dx : g->dx) <= m &&
          (uint16_t)(g->dy < 0 ? -g->dy : g->dy) <= m;
 }
 
 /* |T - P|^2 (< 2^31), for the rules that compare it: the arrival and the
- * approach's ramp (each after wf_goal_within), a hit and the line's
- * "closer" test (once each). Not inlined: four calls are smaller than
- * four copies. */
-WF_NOINLINE static uint32_t wf_goal_d2(const wf_goal_t *g) {
+ * approach's ramp (after wf_goal_within), H and the line's "closer" test.
+ * Not inlined: the calls are smaller than copies. */
+WF_NOINLINE static uint32_t wf_goal_d2(const wf_pos_t *g) {
   uint16_t ax = (uint16_t)(g->dx < 0 ? -g->dx : g->dx);
   uint16_t ay = (uint16_t)(g->dy < 0 ? -g->dy : g->dy);
   return wf_mul16(ax, ax) + wf_mul16(ay, ay);
 }
 
-/* The bearing of (g->dx, g->dy), computed at most once a tick (Step 4's
- * turn asks for it, then its drive on in the same tick). g always points
- * at wf_step's own, non-const wf_goal_t, so the cast is well defined. */
-static uint16_t wf_goal_bearing(const wf_goal_t *g) {
-  wf_goal_t *m = (wf_goal_t *)(uintptr_t)g;
-  if (m->bearing == WF_NONE16) m->bearing = wf_bearing(g->dx, g->dy);
-  return m->bearing;
-}
+/* What the decision reads of the target (g: the state's view, prepared by
+ * wf_view for this tick's decision). */
+typedef wf_state_t wf_goal_t;
+static uint16_t wf_goal_bearing(const wf_goal_t *g) { return g->goal_bearing_ddeg; }
 
 /* The compass heading hold (Step 1, Step 4's drive on, the approach):
  * v2 = -round(7 err / 8) (WF_HOLD_GAIN_NUM / WF_HOLD_GAIN_DEN, halves away
@@ -1138,33 +1139,30 @@ static void wf_approach(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
                         const wf_goal_t *g, uint8_t step, wf_output_t *out) {
   int16_t err = wf_angle_diff(wf_goal_bearing(g), in->azimuth_ddeg), v2;
   int32_t u = p->step1_v1_mrad_s, lo = p->step2_v1_mrad_s;
-  uint32_t d2;
+  uint16_t near = g->goal_near_q2; /* |T - P|^2 / 4 inside the ramp */
   if (err > WF_PF_PIVOT_DDEG || err < -WF_PF_PIVOT_DDEG) {
     wf_drive(s, p, 0, err > 0 ? -(int32_t)p->turn_v2_mrad_s : p->turn_v2_mrad_s,
              (uint8_t)(step | WF_CENTRE), out);
     return;
   }
-  /* within the ramp's box the squared distance decides; outside it, it is
-   * beyond the ramp */
-  d2 = wf_goal_within(g, WF_PF_RAMP_MM - 1) ? wf_goal_d2(g) : 0xFFFFFFFFu;
-  if (d2 >= (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && p->scan_ddeg) {
+  if (near == WF_NONE16 && p->scan_ddeg) {
     v2 = wf_scan_v2(s, p, in, err, -1); /* none near the point; no deadband */
   } else {
     v2 = wf_hold_v2(p, err, -1);
-    if (d2 < (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM && u > lo) {
-      uint32_t x = wf_mul16((uint16_t)(u - lo), (uint16_t)((uint16_t)d2 >> 2));
+    if (near != WF_NONE16 && u > lo) {
+      uint32_t x = wf_mul16((uint16_t)(u - lo), near);
       u = lo + (int32_t)WF_BITS(x, 14);
     }
   }
   wf_drive(s, p, u, v2, (uint8_t)(step | WF_CENTRE), out);
 }
 
-/* A hit (Eq. 6): count it, remember H and |T - H|^2 (point goal), and
- * whether the nearer forward echo was within align_spin_mm (ahead, from
- * wf_obstacle_ahead: Step 2 then turns on the spot). 0 when max_hits is
- * exceeded (then out is the safe stop). */
-static int wf_hit(wf_state_t *s, const wf_params_t *p, uint8_t ahead, const wf_goal_t *g,
-                  wf_output_t *out) {
+/* A hit (Eq. 6): count it, have wf_step_update remember H and |T - H|^2
+ * (pose goals: the pose through this tick, which Step 3 first reads two
+ * ticks later), and whether the nearer forward echo was within
+ * align_spin_mm (ahead, from wf_obstacle_ahead: Step 2 then turns on the
+ * spot). 0 when max_hits is exceeded (then out is the safe stop). */
+static int wf_hit(wf_state_t *s, const wf_params_t *p, uint8_t ahead, wf_output_t *out) {
   if (s->hits < 255u) ++s->hits;
   if (p->max_hits && s->hits > p->max_hits) { /* bounded: safe stop */
     wf_enter(s, WF_STEP_STOPPED);
@@ -1172,11 +1170,7 @@ static int wf_hit(wf_state_t *s, const wf_params_t *p, uint8_t ahead, const wf_g
     out->events |= WF_EVENT_LIMIT;
     return 0;
   }
-  if (WF_HAS_POSE(p)) {
-    s->hit_d2 = wf_goal_d2(g);
-    s->hit_x_mm = g->x_mm;
-    s->hit_y_mm = g->y_mm;
-  }
+  if (WF_HAS_POSE(p)) s->flags |= WF_F_HIT_H;
   wf_enter(s, WF_STEP_ALIGN);
   s->flags2 = (uint8_t)(s->flags2 | (ahead & WF_G_SPIN));
   out->events |= WF_EVENT_HIT;
@@ -1189,7 +1183,7 @@ static int wf_hit(wf_state_t *s, const wf_params_t *p, uint8_t ahead, const wf_g
  * The side of the line is the sign of (P - H) x (T - H); the line is met
  * when that sign flips (or is 0) after the robot has been off it, and
  * "closer" is |T - P|^2 < |T - H|^2 (1 - 1/16). */
-static int wf_line_met(wf_state_t *s, const wf_params_t *p, const wf_goal_t *g) {
+static int wf_line_met(wf_state_t *s, const wf_params_t *p, const wf_pos_t *g) {
   /* all within +-WF_POINT_MAX_MM: the differences fit 16 bits */
   int16_t px = (int16_t)(g->x_mm - s->hit_x_mm);
   int16_t py = (int16_t)(g->y_mm - s->hit_y_mm);
@@ -1223,7 +1217,7 @@ static void wf_go(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                   const wf_goal_t *g, uint8_t step, wf_output_t *out) {
   uint8_t ahead = wf_obstacle_ahead(s, in);
   if (ahead || wf_side_close(s, p, in, 0)) {
-    wf_hit(s, p, ahead, g, out);
+    wf_hit(s, p, ahead, out);
   } else if (WF_IS_POINT(p)) {
     wf_approach(s, p, in, g, step, out);
   } else {
@@ -1323,7 +1317,8 @@ static int wf_loop_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *i
  * (point goal). */
 static int wf_follow_done(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                           int16_t daz, const wf_goal_t *g) {
-  if (WF_HAS_POSE(p)) return wf_line_met(s, p, g) || (p->loop_leave && wf_loop_done(s, p, in, daz, g));
+  if (WF_HAS_POSE(p))
+    return (s->flags2 & WF_G_LINE) || (p->loop_leave && wf_loop_done(s, p, in, daz, g));
   return wf_heading_reached(s, p, in->azimuth_ddeg, daz, s->leave_az_ddeg);
 }
 
@@ -1521,7 +1516,7 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
       }
       s->flags |= WF_F_DRIVE; /* the drive on turns toward the goal itself */
     } else if (p->front_guard_mm && p->goal == WF_GOAL_AREA && (ahead = wf_obstacle_ahead(s, in))) {
-      wf_hit(s, p, ahead, g, out);
+      wf_hit(s, p, ahead, out);
       return;
     } else if (p->leave_spin) {
       wf_drive(s, p, 0, wf_turn_sign(p) * (int32_t)p->turn_v2_mrad_s,
@@ -1535,21 +1530,45 @@ static void wf_step_leave(wf_state_t *s, const wf_params_t *p, const wf_input_t 
   wf_go(s, p, in, g, WF_STEP_LEAVE, out);
 }
 
-/* Point goal: within tolerance of the target -> stop for good. */
-static int wf_arrived(wf_state_t *s, const wf_params_t *p, uint32_t d2, wf_output_t *out) {
-  if (d2 > wf_mul16(p->tolerance_mm, p->tolerance_mm)) return 0;
-  wf_enter(s, WF_STEP_STOPPED);
-  out->events |= WF_EVENT_ARRIVED;
-  return 1;
+/* The view of the target from the pose just updated, for the next tick's
+ * decision (wf_goal_t): its bearing, the approach's ramp and the arrival
+ * (point goal), H of a hit decided this tick, and Step 3's line test.
+ * Not inlined: wf_init calls it too, and two copies cost flash. */
+WF_NOINLINE static void wf_view(wf_state_t *s, const wf_params_t *p) {
+  wf_pos_t g;
+  uint32_t d2 = 0xFFFFFFFFu; /* computed where a rule needs it */
+  uint8_t f = (uint8_t)(s->flags2 & ~(WF_G_LINE | WF_G_ARRIVE));
+  wf_to_target(s, &g);
+  s->goal_bearing_ddeg = wf_bearing(g.dx, g.dy);
+  s->goal_near_q2 = WF_NONE16;
+  if (WF_IS_POINT(p)) {
+    /* within the ramp's box the squared distance decides; outside it, it
+     * is beyond the ramp */
+    if (wf_goal_within(&g, WF_PF_RAMP_MM - 1)) {
+      d2 = wf_goal_d2(&g);
+      if (d2 < (uint32_t)WF_PF_RAMP_MM * WF_PF_RAMP_MM) s->goal_near_q2 = (uint16_t)((uint16_t)d2 >> 2);
+    }
+    if (wf_goal_within(&g, p->tolerance_mm)) {
+      if (d2 == 0xFFFFFFFFu) d2 = wf_goal_d2(&g);
+      if (d2 <= wf_mul16(p->tolerance_mm, p->tolerance_mm)) f |= WF_G_ARRIVE;
+    }
+  }
+  if (s->flags & WF_F_HIT_H) {
+    s->flags = (uint8_t)(s->flags & ~WF_F_HIT_H);
+    s->hit_d2 = wf_goal_d2(&g);
+    s->hit_x_mm = g.x_mm;
+    s->hit_y_mm = g.y_mm;
+  }
+  s->flags2 = f;
+  if (s->step == WF_STEP_FOLLOW && wf_line_met(s, p, &g)) s->flags2 |= WF_G_LINE;
 }
 
 /* Not inlined into the caller (link-time optimisation would put it in the
  * firmware's main loop, whose many live values push wf_step's onto the
  * stack). */
 WF_NOINLINE
-void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_output_t *out) {
+void wf_step_output(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_output_t *out) {
   int16_t daz = 0;
-  wf_goal_t g; /* point goal only (the area goal never reads it) */
   if (!out) return;
   wf_stop_fields(out);
   if (!s || !p || !in) return;
@@ -1566,24 +1585,26 @@ void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_outpu
     }
   }
   if (WF_HAS_POSE(p)) {
-    wf_pose_update(s, p, in, daz);
-    wf_to_target(s, &g);
-    if (WF_IS_POINT(p) && wf_goal_within(&g, p->tolerance_mm) &&
-        wf_arrived(s, p, wf_goal_d2(&g), out))
+    s->daz_ddeg = daz; /* the pose update's, after the command */
+    s->flags |= WF_F_POSE;
+    if (WF_IS_POINT(p) && (s->flags2 & WF_G_ARRIVE)) { /* within tolerance: stop for good */
+      wf_enter(s, WF_STEP_STOPPED);
+      out->events |= WF_EVENT_ARRIVED;
       return;
+    }
   }
   switch (s->step) {
     case WF_STEP_TO_TARGET:
-      wf_go(s, p, in, &g, WF_STEP_TO_TARGET, out);
+      wf_go(s, p, in, s, WF_STEP_TO_TARGET, out);
       break;
     case WF_STEP_ALIGN:
       wf_step_align(s, p, in, daz, out);
       break;
     case WF_STEP_FOLLOW:
-      wf_step_follow(s, p, in, daz, &g, out);
+      wf_step_follow(s, p, in, daz, s, out);
       break;
     case WF_STEP_LEAVE:
-      wf_step_leave(s, p, in, daz, &g, out);
+      wf_step_leave(s, p, in, daz, s, out);
       break;
     default:
       wf_enter(s, WF_STEP_STOPPED);
@@ -1592,4 +1613,18 @@ void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_outpu
   s->prev_az_ddeg = in->azimuth_ddeg;
   s->flags |= WF_F_PREV_AZ;
   if (s->ticks_in_step < 0xFFFFu) ++s->ticks_in_step;
+}
+
+WF_NOINLINE
+void wf_step_update(wf_state_t *s, const wf_params_t *p, const wf_input_t *in) {
+  if (!s || !p || !in || !WF_HAS_POSE(p) || !(s->flags & WF_F_POSE)) return;
+  s->flags = (uint8_t)(s->flags & ~WF_F_POSE);
+  wf_pose_update(s, p, in, s->daz_ddeg);
+  wf_view(s, p);
+}
+
+void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_output_t *out) {
+  if (!out) return;
+  wf_step_output(s, p, in, out);
+  wf_step_update(s, p, in);
 }

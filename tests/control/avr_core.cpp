@@ -20,7 +20,7 @@ struct AvrCore::Impl {
   std::unique_ptr<avr::Board> board;
   hil_decoder_t dec{};
   uint64_t cycles_per_ms = 0;
-  uint64_t overhead = 0;
+  uint64_t overhead = 0, overhead_update = 0;
   std::map<uint32_t, uint64_t>* profile = nullptr;
   int64_t profile_tick = -1;
   bool profiling = false;  // profile set and this step is to be profiled
@@ -77,7 +77,7 @@ std::unique_ptr<AvrCore> AvrCore::load(const std::string& elf, std::string* err)
   avr::Board::Options opt;
   opt.elf = elf;
   opt.quiet = true;
-  const std::string e = avr::parse_pin_list("PA0", opt.pins);
+  const std::string e = avr::parse_pin_list("PA0,PA1", opt.pins);
   if (!e.empty()) {
     *err = e;
     return nullptr;
@@ -92,11 +92,13 @@ std::unique_ptr<AvrCore> AvrCore::load(const std::string& elf, std::string* err)
     return nullptr;
   }
   const auto& pin = c->m_->board->pins()[0];
-  if (pin.edges < 2) {
-    *err = elf + ": no calibration pulse on PA0";
+  const auto& pin1 = c->m_->board->pins()[1];
+  if (pin.edges < 2 || pin1.edges < 2) {
+    *err = elf + ": no calibration pulse on PA0 and PA1";
     return nullptr;
   }
   c->m_->overhead = pin.high_cycles;
+  c->m_->overhead_update = pin1.high_cycles;
   uint8_t buf[64];
   while (c->m_->board->uart_take(buf, sizeof buf) > 0) {
   }
@@ -133,20 +135,23 @@ bool AvrCore::apply(const wf_params_t& p, std::string* err) {
   return rc == WF_OK;
 }
 
-std::optional<wf_output_t> AvrCore::step(const wf_input_t& in, uint64_t* cycles) {
+std::optional<wf_output_t> AvrCore::step(const wf_input_t& in, uint64_t* cycles,
+                                         uint64_t* update_cycles) {
   uint8_t wire[HIL_MAX_WIRE];
   const size_t n = hil_encode_sensor(&in, wire, sizeof wire);
   const auto& pin = m_->board->pins()[0];
-  const uint64_t edges = pin.edges;
+  const auto& pin1 = m_->board->pins()[1];
+  const uint64_t edges = pin.edges, edges1 = pin1.edges;
   m_->profiling = m_->profile && (m_->profile_tick < 0 || m_->profile_tick == in.tick);
   auto body = m_->exchange(wire, n, HIL_T_COMMAND);
   m_->profiling = false;
-  if (!body || pin.edges != edges + 2) return std::nullopt;
+  if (!body || pin.edges != edges + 2 || pin1.edges != edges1 + 2) return std::nullopt;
   hil_frame_t f{HIL_PROTOCOL_VERSION, HIL_T_COMMAND, static_cast<uint8_t>(body->size()),
                 body->data()};
   hil_command_t c;
   if (hil_unpack_command(&f, &c) != HIL_OK) return std::nullopt;
   if (cycles) *cycles = pin.high_cycles - m_->overhead;
+  if (update_cycles) *update_cycles = pin1.high_cycles - m_->overhead_update;
   return c.out;
 }
 
@@ -172,8 +177,8 @@ AvrLoopResult run_with_avr(const Scenario& sc, AvrCore& mcu) {
     const uint8_t before = s.step;
     wf_output_t out{};
     wf_step(&s, &p, &in, &out);
-    uint64_t cyc = 0;
-    const auto avr_out = mcu.step(in, &cyc);
+    uint64_t cyc = 0, cyc_update = 0;
+    const auto avr_out = mcu.step(in, &cyc, &cyc_update);
     if (!avr_out) {
       r.error = "no answer at tick " + std::to_string(in.tick);
       return r;
@@ -183,6 +188,7 @@ AvrLoopResult run_with_avr(const Scenario& sc, AvrCore& mcu) {
       ++r.mismatches;
     }
     r.cycles.push_back(static_cast<uint32_t>(cyc));
+    r.update_cycles.push_back(static_cast<uint32_t>(cyc_update));
     r.step.push_back(before);
     ++r.ticks;
     w.set_command(ServoCommand{out.left_pulse_us, out.right_pulse_us});

@@ -1,4 +1,5 @@
 // wf_step cost on the emulated ATmega162 over closed-loop runs (not a test;
+// the decision, wf_step_output, and the update after it apart;
 // build it explicitly: --target control_cycles). For each named run the
 // host core drives the World while the MCU steps the same inputs; prints
 // min / median / max cycles overall and per step, and host == AVR mismatches.
@@ -105,12 +106,14 @@ int main(int argc, char** argv) {
                 n.c_str(), static_cast<long long>(r.ticks), r.reached ? 1 : 0,
                 static_cast<long long>(r.mismatches), static_cast<long long>(r.first_mismatch));
     print_stats("all", r.cycles);
+    print_stats("update (after the command)", r.update_cycles);
     std::map<int, std::vector<uint32_t>> by;
     for (size_t i = 0; i < r.cycles.size(); ++i) by[r.step[i]].push_back(r.cycles[i]);
     for (auto& [s, v] : by) print_stats(("step " + std::to_string(s)).c_str(), v);
     if (per_tick)
       for (size_t i = 0; i < r.cycles.size(); ++i)
-        std::printf("  tick %5zu step %d cycles %5u\n", i, r.step[i], r.cycles[i]);
+        std::printf("  tick %5zu step %d cycles %5u update %5u\n", i, r.step[i], r.cycles[i],
+                    r.update_cycles[i]);
     if (r.mismatches) rc = 1;
   }
   if (profile) {

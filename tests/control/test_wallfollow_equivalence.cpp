@@ -22,7 +22,7 @@
 
 namespace {
 
-static_assert(sizeof(wf_state_t) == 100, "wf_state_t has no padding to compare");
+static_assert(sizeof(wf_state_t) == 104, "wf_state_t has no padding to compare");
 // The paper's state: the fields the reference core knows (wf_state_t's
 // first block); the rest is derived or the point goal's.
 constexpr size_t kPaperState = offsetof(wf_state_t, echo_safe_us);

@@ -4,7 +4,11 @@
 // goal, gate, front guard, align fallback, blind turn, hit bound): every
 // output and every byte of the state must be bit-identical, for random and
 // edge inputs, params and states, and tick by tick in the closed-loop
-// scenarios of both goal modes with the project's defaults. The reference's
+// scenarios of both goal modes with the project's defaults. The point goal's
+// decision now sees the pose through the previous tick (wf_step_output
+// before wf_step_update): it is compared on inputs without wheel travel
+// (where the reference's pose is that pose too), and its dead reckoning on
+// any input. The reference's
 // sine and bearing are the current core's tables computed the plain way
 // (they replaced its polynomials; test_wallfollow_arith.cpp holds them to
 // the true functions).
@@ -23,15 +27,17 @@
 
 namespace {
 
-static_assert(sizeof(wf_state_t) == 100, "wf_state_t has no padding to compare");
+static_assert(sizeof(wf_state_t) == 104, "wf_state_t has no padding to compare");
 // The state the reference knows: all but what wf_init derives or clears
 // for the servo curves and the blind arc (slopes, last lookups, the
 // numerator), which the reference never reads or writes (the outputs show
-// that they hold).
+// that they hold), and the split's: the azimuth change and the target view
+// wf_step_update leaves for the next decision.
 constexpr size_t kRefState = offsetof(wf_state_t, slope_q16);
 static_assert(kRefState + sizeof(wf_state_t::slope_q16) + sizeof(wf_state_t::memo_w) +
-                      sizeof(wf_state_t::memo_pulse) + sizeof(wf_state_t::spare2) +
-                      sizeof(wf_state_t::arc_num) ==
+                      sizeof(wf_state_t::memo_pulse) + sizeof(wf_state_t::daz_ddeg) +
+                      sizeof(wf_state_t::arc_num) + sizeof(wf_state_t::goal_bearing_ddeg) +
+                      sizeof(wf_state_t::goal_near_q2) ==
                   sizeof(wf_state_t),
               "slopes, memo and numerator last");
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");
@@ -164,6 +170,12 @@ wf_input_t random_input(Rng& g, const wf_state_t& s, bool allow_invalid) {
   return in;
 }
 
+// The flags bits that only live between wf_step_output and wf_step_update
+// (the pose update owed, H owed), and the flags2 bits the reference lacks
+// (the line test and the arrival on the view wf_step_update prepared).
+constexpr uint8_t kTransient = 0x30;
+constexpr uint8_t kViewBits = 0xC0;
+
 // Random states, the point goal's pose estimate and hit memory included.
 wf_state_t random_state(Rng& g, const wf_params_t& p) {
   wf_state_t s;
@@ -192,18 +204,70 @@ wf_state_t random_state(Rng& g, const wf_params_t& p) {
   s.hits = static_cast<uint8_t>(pick(g, 0, 255));
   s.guard_left_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 65535) : 0);
   s.loop_ddeg = static_cast<int16_t>(uni(g, 0, 1) ? pick(g, -4000, 4000) : pick(g, -32768, 32767));
+  s.flags = static_cast<uint8_t>(s.flags & ~kTransient);  // clear at every tick boundary
   return s;
 }
 
+// a and b equal in the reference's state, the view bits of flags2 aside.
+bool same_ref_state(wf_state_t a, wf_state_t b) {
+  a.flags2 = static_cast<uint8_t>(a.flags2 & ~kViewBits);
+  b.flags2 = static_cast<uint8_t>(b.flags2 & ~kViewBits);
+  return std::memcmp(&a, &b, kRefState) == 0;
+}
+
+// The new core's decision on s0 (wf_step_output): the area goal as is; a pose goal with the view
+// of s0's pose prepared first (wf_step_update on an input without wheel
+// travel and the owed pose update: the pose does not move), and in's
+// encoders those of s0's last counts, so that the reference's decision sees
+// the same pose as the new core's.
+// An input wf_step decides on (wallfollow.h: valid echoes and azimuth).
+bool valid_input(const wf_input_t& in) {
+  for (uint16_t e : in.echo_us)
+    if (e != WF_NO_ECHO && (e == 0 || e > WF_ECHO_MAX_US)) return false;
+  return in.azimuth_ddeg < 3600;
+}
+
+void new_step(wf_state_t* a, const wf_params_t& p, wf_input_t* in, wf_output_t* oa) {
+  // (a tick that decides nothing leaves the state as it is: then no view
+  // is prepared either)
+  if (p.goal != WF_GOAL_AREA) {
+    a->flags2 |= 0x01;  // WF_G_ENC: the counts of s0 are the last ones
+    in->left_ticks = a->enc_l;
+    in->right_ticks = a->enc_r;
+  }
+  if (p.goal != WF_GOAL_AREA && valid_input(*in) && !(a->flags & 0x08)) {
+    wf_input_t still = *in;
+    still.echo_us[0] = 1;  // any valid reading: the update reads no echo
+    still.azimuth_ddeg = 0;
+    a->flags |= 0x10;  // WF_F_POSE: as after wf_step_output
+    wf_step_update(a, &p, &still);
+  }
+  wf_step_output(a, &p, in, oa);
+}
+
 ::testing::AssertionResult same_step(const wf_state_t& s0, const wf_params_t& p,
-                                     const wf_input_t& in, wf_state_t* s_out = nullptr) {
+                                     const wf_input_t& in0, wf_state_t* s_out = nullptr) {
   wf_state_t a = s0, b = s0;
+  wf_input_t in = in0;
   wf_output_t oa, ob;
   std::memset(&oa, 0xA5, sizeof oa);
   std::memset(&ob, 0xA5, sizeof ob);
-  wf_step(&a, &p, &in, &oa);
+  new_step(&a, p, &in, &oa);
+  if (p.goal != WF_GOAL_AREA) b.flags2 |= 0x01;
   wf_ref2_step(&b, &p, &in, &ob);
-  if (s_out) *s_out = a;
+  // the bookkeeping half: H of a hit, then the next tick's view (and its
+  // first line test, which the reference makes at the next tick)
+  wf_state_t after = a;
+  wf_step_update(&after, &p, &in);
+  if (s_out) *s_out = after;
+  a.flags = static_cast<uint8_t>(a.flags & ~kTransient);
+  if (ob.events & WF_EVENT_HIT) {
+    if (after.hit_x_mm != b.hit_x_mm || after.hit_y_mm != b.hit_y_mm || after.hit_d2 != b.hit_d2)
+      return ::testing::AssertionFailure() << "H differs (goal " << int(p.goal) << ")";
+    a.hit_x_mm = b.hit_x_mm;
+    a.hit_y_mm = b.hit_y_mm;
+    a.hit_d2 = b.hit_d2;
+  }
   if (std::memcmp(&oa, &ob, sizeof oa) != 0)
     return ::testing::AssertionFailure()
            << "output differs: new L/R " << oa.left_pulse_us << "/" << oa.right_pulse_us
@@ -213,9 +277,37 @@ wf_state_t random_state(Rng& g, const wf_params_t& p) {
            << " ev " << int(ob.events) << " e " << ob.e_k_mm << " v1 " << ob.v1_mrad_s
            << " v2 " << ob.v2_mrad_s << " (goal " << int(p.goal) << ", step "
            << int(s0.step) << ")";
-  if (std::memcmp(&a, &b, kRefState) != 0)
-    return ::testing::AssertionFailure() << "state differs after the step (in step "
+  if (ob.events & WF_EVENT_ARRIVED) {  // stopped for good: the line test is moot
+    a.flags2 = static_cast<uint8_t>(a.flags2 & ~0x06);
+    b.flags2 = static_cast<uint8_t>(b.flags2 & ~0x06);
+  }
+  if (!same_ref_state(a, b)) {
+    size_t at = 0;
+    while (at < kRefState && reinterpret_cast<const uint8_t*>(&a)[at] ==
+                                 reinterpret_cast<const uint8_t*>(&b)[at])
+      ++at;
+    return ::testing::AssertionFailure() << "state differs at byte " << at << " (" << int(reinterpret_cast<const uint8_t*>(&a)[at]) << " vs " << int(reinterpret_cast<const uint8_t*>(&b)[at]) << ", from " << int(reinterpret_cast<const uint8_t*>(&s0)[at]) << ") after the step (in step "
                                          << int(s0.step) << ", goal " << int(p.goal) << ")";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// The dead reckoning of a pose goal on any input (wheel travel included):
+// the pose after wf_step_output + wf_step_update equals the reference's
+// after its step, which updated the pose before deciding.
+bool same_pose(const wf_state_t& a, const wf_state_t& b) {
+  return a.x_q10 == b.x_q10 && a.y_q10 == b.y_q10 && a.enc_l == b.enc_l && a.enc_r == b.enc_r &&
+         (a.flags2 & 0x01) == (b.flags2 & 0x01);
+}
+
+::testing::AssertionResult same_pose_step(const wf_state_t& s0, const wf_params_t& p,
+                                          const wf_input_t& in) {
+  wf_state_t a = s0, b = s0;
+  wf_output_t oa, ob;
+  wf_step(&a, &p, &in, &oa);
+  wf_ref2_step(&b, &p, &in, &ob);
+  if (!same_pose(a, b))
+    return ::testing::AssertionFailure() << "pose differs (step " << int(s0.step) << ")";
   return ::testing::AssertionSuccess();
 }
 
@@ -238,7 +330,7 @@ TEST(WallfollowEquivalenceV2, DefaultsChecksAndInitAgree) {
     std::memset(&s2, 0x5A, sizeof s2);
     wf_init(&s1, &p);
     wf_ref2_init(&s2, &p);
-    ASSERT_EQ(0, std::memcmp(&s1, &s2, kRefState));
+    ASSERT_TRUE(same_ref_state(s1, s2));  // the view's bits: the arrival from the start
   }
 }
 
@@ -251,6 +343,9 @@ TEST(WallfollowEquivalenceV2, RandomStepsBitIdentical) {
       const wf_state_t s = random_state(g, p);
       const wf_input_t in = random_input(g, s, true);
       ASSERT_TRUE(same_step(s, p, in)) << "params set " << pset << " case " << k;
+      if (p.goal != WF_GOAL_AREA) {
+        ASSERT_TRUE(same_pose_step(s, p, in)) << "params set " << pset << " case " << k;
+      }
     }
   }
 }
@@ -260,10 +355,25 @@ TEST(WallfollowEquivalenceV2, RandomSequencesBitIdentical) {
   for (int run = 0; run < 4000; ++run) {
     const wf_params_t p = random_params(g);
     wf_state_t s = random_state(g, p);
+    wf_state_t r = s;  // pose goals: the reference's own run, for the pose
     for (int k = 0; k < 250; ++k) {
       const wf_input_t in = random_input(g, s, uni(g, 0, 31) == 0);
       wf_state_t next;
-      ASSERT_TRUE(same_step(s, p, in, &next)) << "run " << run << " tick " << k;
+      if (p.goal == WF_GOAL_AREA) {
+        ASSERT_TRUE(same_step(s, p, in, &next)) << "run " << run << " tick " << k;
+      } else {
+        // both run on; the decisions part (one tick's pose apart), the dead
+        // reckoning must not while both are still moving
+        const bool both = s.step != WF_STEP_STOPPED && r.step != WF_STEP_STOPPED;
+        next = s;
+        wf_output_t o, ro;
+        wf_step(&next, &p, &in, &o);
+        wf_ref2_step(&r, &p, &in, &ro);
+        if (both && next.step != WF_STEP_STOPPED && r.step != WF_STEP_STOPPED) {
+          ASSERT_TRUE(same_pose(next, r)) << "run " << run << " tick " << k;
+        }
+        if (!both) r = next;  // start the two over together
+      }
       s = next;
     }
   }
@@ -295,15 +405,20 @@ TEST(WallfollowEquivalenceV2, EveryWheelSpeedThroughTheCurves) {
       for (uint16_t& x : in.echo_us) x = WF_NO_ECHO;
       in.azimuth_ddeg = static_cast<uint16_t>((v1 * 13) % 3600);
       ASSERT_TRUE(same_step(s, p, in)) << "curve set " << c << " v1 " << v1;
+      if (p.goal != WF_GOAL_AREA) {
+        ASSERT_TRUE(same_pose_step(s, p, in));
+      }
     }
   }
 }
 
-// The closed-loop scenarios with the project's defaults, tick by tick.
+// The closed-loop scenarios with the project's defaults, tick by tick (the
+// area goal's; the point goal's decisions differ by the one-tick pose lag,
+// tests/control/test_wallfollow_split.cpp holds its contract).
 TEST(WallfollowEquivalenceV2, ClosedLoopScenariosTickByTick) {
   using namespace echorig;
   for (const char* name : {"paper", "rot30", "left", "square", "circle", "offset", "rectangle",
-                           "clear", "paper-point", "box-point"}) {
+                           "clear"}) {
     const Scenario sc = echorig::testing::named_scenario(name);
     const wf_params_t p = to_core_params(sc);
     World w(sc);

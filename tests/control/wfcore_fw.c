@@ -1,12 +1,14 @@
-/* Test firmware for the ATmega162: wf_step alone (tests/control/avr_core.hpp).
+/* Test firmware for the ATmega162: wf_step alone (tests/control/avr_core.hpp),
+ * its two halves timed apart.
  *
  * Speaks the HIL protocol on USART0 (115200 8N1 at 14.7456 MHz, polled, no
  * interrupts): PARAMS parts SCALARS / LEFT / RIGHT are collected and APPLY
  * runs wf_params_check + wf_init (each part answered by ACK); every SENSOR
  * frame runs one wf_step and is answered by a COMMAND frame.
  *
- * PA0 is high exactly while wf_step runs (sbi before the call, cbi after),
- * so the emulator's cycle-stamped pin edges give the cycles of one wf_step
+ * PA0 is high exactly while wf_step_output runs (sbi before the call, cbi
+ * after), PA1 while wf_step_update runs, so the emulator's cycle-stamped
+ * pin edges give the cycles of each half
  * (plus the constant call/sbi overhead, measured by one empty pulse
  * sbi; cbi right after reset). Nothing else runs during the pulse: no
  * interrupts are enabled and the host sends nothing before the answer.
@@ -58,16 +60,18 @@ static void ack(uint8_t part, uint8_t code, uint8_t detail) {
 }
 
 int main(void) {
-  DDRA = 0x01;
+  DDRA = 0x03;
   PORTA = 0x00;
   uart_init();
   wf_params_default(&g_params);
   wf_init(&g_state, &g_params);
   hil_decoder_init(&g_dec);
 
-  /* calibration: the overhead of an empty measurement */
+  /* calibration: the overhead of an empty measurement (each pin) */
   PORTA |= 0x01;
   PORTA &= (uint8_t)~0x01;
+  PORTA |= 0x02;
+  PORTA &= (uint8_t)~0x02;
 
   for (;;) {
     if (!(UCSR0A & (1u << RXC0))) continue;
@@ -96,8 +100,13 @@ int main(void) {
       if (hil_unpack_sensor(&f, &in) != HIL_OK) continue;
       hil_command_t c;
       PORTA |= 0x01;
-      wf_step(&g_state, &g_params, &in, &c.out);
+      wf_step_output(&g_state, &g_params, &in, &c.out);
       PORTA &= (uint8_t)~0x01;
+      /* the bookkeeping half, timed on PA1; before the answer here (the
+       * firmware sends first), so that the host reads both pulses with it */
+      PORTA |= 0x02;
+      wf_step_update(&g_state, &g_params, &in);
+      PORTA &= (uint8_t)~0x02;
       c.tick = in.tick;
       c.flags = 0;
       uart_send(g_wire, hil_encode_command(&c, g_wire, sizeof g_wire));

@@ -6,7 +6,9 @@
 //      paper run: echorig-avr's own per-tick report, and per SENSOR tick
 //      from an in-process replay of the very frames the MCU received; the
 //      cost of wf_step alone on the ATmega162 (bench firmware wfstep.elf,
-//      PA0 high while wf_step runs, cycle-stamped edges), for the area goal
+//      PA0 high while wf_step_output runs: the decision between SENSOR and
+//      COMMAND; PA1 while wf_step_update runs: the bookkeeping the firmware
+//      does after the COMMAND; cycle-stamped edges), for the area goal
 //      (the recorded run's frames) and the point goal (the same scenario
 //      with goal = point, in-process closed loop: World + host core, each
 //      tick's input also stepped on the MCU), and per goal mode (area,
@@ -467,11 +469,24 @@ ModeRun mode_cycles(const std::string& file, const std::string& goal, std::strin
   return m;
 }
 
-/// "median / max" of the ticks that started in `step` (-1: all ticks).
-std::string med_max(const echorig::testing::AvrLoopResult& r, int step) {
+/// Which cycles of a tick: wf_step_output (the decision, before the
+/// COMMAND), wf_step_update (after it), or both.
+enum class Part { Output, Update, Sum };
+
+/// The `part` cycles of the ticks that started in `step` (-1: all ticks).
+std::vector<double> part_cycles(const echorig::testing::AvrLoopResult& r, Part part, int step) {
   std::vector<double> v;
-  for (size_t i = 0; i < r.cycles.size(); ++i)
-    if (step < 0 || r.step[i] == step) v.push_back(r.cycles[i]);
+  for (size_t i = 0; i < r.cycles.size(); ++i) {
+    if (step >= 0 && r.step[i] != step) continue;
+    const double out = r.cycles[i], upd = r.update_cycles[i];
+    v.push_back(part == Part::Output ? out : part == Part::Update ? upd : out + upd);
+  }
+  return v;
+}
+
+/// "median / max" of the ticks that started in `step` (-1: all ticks).
+std::string med_max(const echorig::testing::AvrLoopResult& r, int step, Part part = Part::Output) {
+  const std::vector<double> v = part_cycles(r, part, step);
   if (v.empty()) return "-";
   const Stats s = stats(v);
   return fmt("%.0f / %.0f", s.median, s.max);
@@ -534,10 +549,12 @@ int parse_args(int argc, char** argv, Options* o) {
 /// One MCU answering the lockstep run's SENSOR frames in-process: the
 /// cycles it took per tick and how many of its COMMANDs equal the run's.
 struct Replay {
-  std::vector<double> cycles;
+  std::vector<double> cycles;  // wfstep.elf: wf_step_output; else the firmware tick
+  std::vector<double> update_cycles;  // wfstep.elf: wf_step_update
   size_t same = 0, compared = 0;
   double cpu_s = 0, mcu_cycles = 0;
   double pulse_overhead = 0;  // wfstep.elf: the PA0 pulse's own cycles
+  double update_overhead = 0;  // wfstep.elf: the PA1 pulse's own cycles
 };
 
 void compare_command(const std::vector<uint8_t>& body,
@@ -576,26 +593,30 @@ bool replay_firmware(const UartLog& ulog, Replay* r, std::string* err) {
   return true;
 }
 
-/// The bench firmware: wf_step alone, timed by its PA0 pulse.
+/// The bench firmware: wf_step alone, its halves timed by the PA0 (output)
+/// and PA1 (update) pulses.
 bool replay_wfstep(const UartLog& ulog, Replay* r, std::string* err) {
   const auto logged = commands_of(ulog.from_mcu);
-  auto mcu = load_mcu(kWfElf, "PA0", err);
+  auto mcu = load_mcu(kWfElf, "PA0,PA1", err);
   if (!mcu) return false;
   const auto& pin = mcu->board->pins()[0];
-  if (pin.edges < 2) {
-    *err = "no calibration pulse on PA0";
+  const auto& pin1 = mcu->board->pins()[1];
+  if (pin.edges < 2 || pin1.edges < 2) {
+    *err = "no calibration pulse on PA0 and PA1";
     return false;
   }
   r->pulse_overhead = static_cast<double>(pin.high_cycles);
+  r->update_overhead = static_cast<double>(pin1.high_cycles);
   if (!load_params(*mcu, ulog, err)) return false;
   for (const auto& s : sensors_of(ulog)) {
-    const uint64_t edges = pin.edges;
+    const uint64_t edges = pin.edges, edges1 = pin1.edges;
     auto body = mcu->exchange(wire_of(s), HIL_T_COMMAND);
-    if (!body || pin.edges != edges + 2) {
+    if (!body || pin.edges != edges + 2 || pin1.edges != edges1 + 2) {
       *err = "no answer / pulse";
       return false;
     }
     r->cycles.push_back(static_cast<double>(pin.high_cycles) - r->pulse_overhead);
+    r->update_cycles.push_back(static_cast<double>(pin1.high_cycles) - r->update_overhead);
     compare_command(*body, logged, r);
   }
   return true;
@@ -639,8 +660,16 @@ struct Report {
 
 const char* verdict(double max) { return max <= 2000 ? "MET" : "NOT MET"; }
 
-Stats mode_stats(const ModeRun& m) {
-  return stats(std::vector<double>(m.r.cycles.begin(), m.r.cycles.end()));
+Stats mode_stats(const ModeRun& m, Part part = Part::Output) {
+  return stats(part_cycles(m.r, part, -1));
+}
+
+/// The replayed area run's wf_step_update, or both halves, per tick.
+std::vector<double> replay_part(const Replay& r, Part part) {
+  std::vector<double> v;
+  for (size_t i = 0; i < r.cycles.size() && i < r.update_cycles.size(); ++i)
+    v.push_back(part == Part::Update ? r.update_cycles[i] : r.cycles[i] + r.update_cycles[i]);
+  return v;
 }
 
 void report_cost_table(const Figures& f, double us_per_cycle, Report& rep) {
@@ -658,29 +687,56 @@ void report_cost_table(const Figures& f, double us_per_cycle, Report& rep) {
   rep.say(fmt("| firmware, per SENSOR tick (frame end read -> first COMMAND byte: decode + "
               "wf_step + PWM update + encode) | %zu | %.0f | %.0f | %.0f | %.1f us |",
               fw.n, fw.min, fw.median, fw.max, fw.median * us_per_cycle));
-  rep.say(fmt("| wf_step alone (wfstep.elf, PA0 pulse, minus %.0f cycles pulse overhead) | %zu "
-              "| %.0f | %.0f | %.0f | %.1f us |",
+  rep.say(fmt("| wf_step_output alone: the decision, SENSOR -> COMMAND (wfstep.elf, PA0 pulse, "
+              "minus %.0f cycles pulse overhead) | %zu | %.0f | %.0f | %.0f | %.1f us |",
               f.wf.pulse_overhead, wf.n, wf.min, wf.median, wf.max, wf.median * us_per_cycle));
-  rep.say(fmt("| wf_step alone, point goal (same scenario, goal = point, in-process closed "
-              "loop) | %zu | %.0f | %.0f | %.0f | %.1f us |",
+  rep.say(fmt("| wf_step_output alone, point goal (same scenario, goal = point, in-process "
+              "closed loop) | %zu | %.0f | %.0f | %.0f | %.1f us |",
               wfp.n, wfp.min, wfp.median, wfp.max, wfp.median * us_per_cycle));
-  rep.say(fmt("| wf_step alone, line goal (same scenario, goal = line, in-process closed loop) "
-              "| %zu | %.0f | %.0f | %.0f | %.1f us |",
+  rep.say(fmt("| wf_step_output alone, line goal (same scenario, goal = line, in-process closed "
+              "loop) | %zu | %.0f | %.0f | %.0f | %.1f us |",
               wfl.n, wfl.min, wfl.median, wfl.max, wfl.median * us_per_cycle));
+  const struct {
+    const char* name;
+    Stats s;
+  } after[] = {
+      {"wf_step_update (after the COMMAND), area goal (PA1 pulse)",
+       stats(replay_part(f.wf, Part::Update))},
+      {"wf_step_update (after the COMMAND), point goal", mode_stats(f.modes[1], Part::Update)},
+      {"wf_step_update (after the COMMAND), line goal", mode_stats(f.modes[2], Part::Update)},
+      {"wf_step_output + wf_step_update per tick, area goal", stats(replay_part(f.wf, Part::Sum))},
+      {"wf_step_output + wf_step_update per tick, point goal", mode_stats(f.modes[1], Part::Sum)},
+      {"wf_step_output + wf_step_update per tick, line goal", mode_stats(f.modes[2], Part::Sum)},
+  };
+  for (const auto& a : after)
+    rep.say(fmt("| %s | %zu | %.0f | %.0f | %.0f | %.1f us |", a.name, a.s.n, a.s.min,
+                a.s.median, a.s.max, a.s.median * us_per_cycle));
 }
 
 void report_mode_table(const Figures& f, Report& rep) {
-  rep.say("wf_step alone per goal mode and step (wfstep.elf, in-process closed loop; median / "
-          "max cycles of the ticks that began in that step):");
-  rep.say("");
-  rep.say("| scenario | goal | ticks | all | Step 1 | Step 2 | Step 3 | Step 4 |");
-  rep.say("|---|---|---|---|---|---|---|---|");
-  for (const auto& m : f.modes)
-    rep.say(fmt("| %s | %s | %lld | %s | %s | %s | %s | %s |", m.scenario.c_str(),
-                m.goal.c_str(), static_cast<long long>(m.r.ticks), med_max(m.r, -1).c_str(),
-                med_max(m.r, 1).c_str(), med_max(m.r, 2).c_str(), med_max(m.r, 3).c_str(),
-                med_max(m.r, 4).c_str()));
-  rep.say("");
+  const struct {
+    Part part;
+    const char* what;
+  } tables[] = {
+      {Part::Output, "wf_step_output (the decision: the critical path, SENSOR -> COMMAND)"},
+      {Part::Update, "wf_step_update (the bookkeeping, after the COMMAND)"},
+      {Part::Sum, "wf_step_output + wf_step_update (the whole wf_step)"},
+  };
+  for (const auto& tb : tables) {
+    rep.say(fmt("%s per goal mode and step (wfstep.elf, in-process closed loop; median / max "
+                "cycles of the ticks that began in that step):",
+                tb.what));
+    rep.say("");
+    rep.say("| scenario | goal | ticks | all | Step 1 | Step 2 | Step 3 | Step 4 |");
+    rep.say("|---|---|---|---|---|---|---|---|");
+    for (const auto& m : f.modes)
+      rep.say(fmt("| %s | %s | %lld | %s | %s | %s | %s | %s |", m.scenario.c_str(),
+                  m.goal.c_str(), static_cast<long long>(m.r.ticks),
+                  med_max(m.r, -1, tb.part).c_str(), med_max(m.r, 1, tb.part).c_str(),
+                  med_max(m.r, 2, tb.part).c_str(), med_max(m.r, 3, tb.part).c_str(),
+                  med_max(m.r, 4, tb.part).c_str()));
+    rep.say("");
+  }
 }
 
 void report_targets(const Figures& f, Report& rep) {
@@ -693,10 +749,11 @@ void report_targets(const Figures& f, Report& rep) {
     ticks += m.r.ticks;
     mismatches += m.r.mismatches;
   }
-  rep.say(fmt("Target <= 2000 cycles per step (125 us at 16 MHz; 135.6 us at 14.7456 MHz): "
-              "wf_step alone max %.0f cycles -> %s, point goal max %.0f -> %s, line goal max "
+  rep.say(fmt("Target <= 2000 cycles per step (125 us at 16 MHz; 135.6 us at 14.7456 MHz) on "
+              "the critical path, wf_step_output (the firmware sends the COMMAND before "
+              "wf_step_update): max %.0f cycles -> %s, point goal max %.0f -> %s, line goal max "
               "%.0f -> %s, every mode and scenario above max %.0f -> %s; whole firmware tick "
-              "max %.0f cycles -> %s.",
+              "(SENSOR frame end -> first COMMAND byte) max %.0f cycles -> %s.",
               wf.max, verdict(wf.max), wfp.max, verdict(wfp.max), wfl.max, verdict(wfl.max),
               modes_max, verdict(modes_max), fw.max, verdict(fw.max)));
   rep.say(fmt("Check: in-process firmware COMMANDs equal to the lockstep run's %zu/%zu; wf_step "
@@ -768,11 +825,23 @@ std::string report(const Figures& f) {
   const double f_cpu = json_num(f.ls.report, "f_cpu_hz");
   const double us_per_cycle = 1e6 / f_cpu;
   const Stats wf = stats(f.wf.cycles), wfp = mode_stats(f.modes[1]), wfl = mode_stats(f.modes[2]);
+  std::printf("(wf_step cycles: its critical path, wf_step_output, between the SENSOR frame and "
+              "the COMMAND; wf_step_update runs after the COMMAND)\n");
   std::printf("wf_step cycles: min %.0f median %.0f max %.0f\n", wf.min, wf.median, wf.max);
   std::printf("wf_step cycles (point goal): min %.0f median %.0f max %.0f\n", wfp.min, wfp.median,
               wfp.max);
   std::printf("wf_step cycles (line goal): min %.0f median %.0f max %.0f\n", wfl.min, wfl.median,
               wfl.max);
+  const char* goal_names[] = {"", " (point goal)", " (line goal)"};
+  for (Part part : {Part::Update, Part::Sum}) {
+    for (int g = 0; g < 3; ++g) {
+      const Stats s = g == 0 ? stats(replay_part(f.wf, part)) : mode_stats(f.modes[g], part);
+      std::printf("%s%s: min %.0f median %.0f max %.0f\n",
+                  part == Part::Update ? "wf_step_update cycles (after the COMMAND)"
+                                       : "wf_step output + update cycles per tick",
+                  goal_names[g], s.min, s.median, s.max);
+    }
+  }
   Report rep;
   rep.say("## bench_hil_loop results");
   rep.say("");

@@ -146,11 +146,12 @@ static void stop_servos(void) {
   board_servo_set_us(WF_STOP_PULSE_US, WF_STOP_PULSE_US);
 }
 
-/* One control step on in: a->last updated, servos NOT yet set (the
- * caller answers first, then calls apply_servos). */
+/* One control step's decision on in: a->last updated, servos NOT yet set
+ * and the core's bookkeeping not yet done (the caller answers first, then
+ * calls apply_servos and step_update). */
 static void step(fw_app_t *a, const wf_input_t *in) {
   wf_output_t *out = &a->last.out;
-  wf_step(&a->wf, &a->params, in, out);
+  wf_step_output(&a->wf, &a->params, in, out);
   out->left_pulse_us = clamp_pulse(out->left_pulse_us);
   out->right_pulse_us = clamp_pulse(out->right_pulse_us);
   a->last.tick = in->tick;
@@ -165,6 +166,13 @@ static void apply_servos(fw_app_t *a) {
   if (!a->pending_parts) count(&a->st.steps);
 }
 
+/* The second half of step's wf_step, once the command is out: the pose
+ * goals' dead reckoning and target view for the next tick (the next
+ * decision's latency does not include them). */
+static void step_update(fw_app_t *a, const wf_input_t *in) {
+  wf_step_update(&a->wf, &a->params, in);
+}
+
 static void data_arrived(fw_app_t *a) {
   stamp(a, &a->last_data_us);
   a->ever_data = 1;
@@ -172,10 +180,11 @@ static void data_arrived(fw_app_t *a) {
 }
 
 #if !ECHORIG_FW_ROBOT
-/* SENSOR -> wf_step -> COMMAND: the critical path (its cost is measured
+/* SENSOR -> wf_step_output -> COMMAND: the critical path (its cost is measured
  * from the frame's closing delimiter to the first COMMAND byte on the
  * wire). Only what the answer needs happens before it is queued; servos,
- * counters and the stale timer follow. The stale flag is cleared first
+ * counters, the core's bookkeeping (wf_step_update) and the stale timer
+ * follow. The stale flag is cleared first
  * since the answer's flags report it. */
 static void on_sensor(fw_app_t *a, const hil_frame_t *f) {
   wf_input_t in;
@@ -195,7 +204,8 @@ static void on_sensor(fw_app_t *a, const hil_frame_t *f) {
   } else if (a->have_last && (int32_t)(in.tick - a->last.tick) < 0) {
     send_error(a, HIL_E_TICK, 0); /* older than the last step: ignored */
   } else {
-    if (a->pending_parts) { /* PARAMS half loaded: stop, do not step */
+    uint8_t stepped = !a->pending_parts;
+    if (!stepped) { /* PARAMS half loaded: stop, do not step */
       wf_output_stop(&a->last.out);
       a->last.tick = in.tick;
       a->have_last = 1;
@@ -204,6 +214,7 @@ static void on_sensor(fw_app_t *a, const hil_frame_t *f) {
     }
     send_command(a, 0);
     apply_servos(a); /* the stop output while loading: 1500 us */
+    if (stepped) step_update(a, &in);
   }
   a->data_pass = 1; /* the stale timer restarts at this pass's clock read */
 }
@@ -413,8 +424,9 @@ static void robot_control(fw_app_t *a) {
     return;
   }
   step(a, &in);
+  apply_servos(a); /* the PWM first, then the bookkeeping */
+  step_update(a, &in);
   send_command(a, 0); /* telemetry */
-  apply_servos(a);
 }
 #endif
 

@@ -15,7 +15,8 @@
  * Data flow: wf_params_t is configuration (read-only to the core; a
  * change takes effect at the next wf_init),
  * wf_state_t is the core's memory between ticks, wf_input_t / wf_output_t are
- * one tick's sensors and decision. wf_step() is the only thing that changes
+ * one tick's sensors and decision. wf_step() (or its two halves,
+ * wf_step_output() then wf_step_update()) is the only thing that changes
  * state.
  */
 #ifndef ECHORIG_CONTROL_WALLFOLLOW_H
@@ -353,9 +354,18 @@ typedef struct {
    * (wf_init clears them) */
   int16_t memo_w[2];
   uint16_t memo_pulse[2];
-  uint8_t spare2[2];         /* keeps the struct free of padding */
+  int16_t daz_ddeg;          /* pose goals: this tick's azimuth change,
+                                left by wf_step_output for wf_step_update */
   uint32_t arc_num;          /* wf_init: (step3_v1 r) >> 4, Step 3's blind
                                 arc's numerator (16 um units) */
+  /* pose goals: the target as seen from the pose estimate, prepared by
+   * wf_step_update (and wf_init, from the start) for the next tick's
+   * decision: what it would otherwise compute between the sensors and the
+   * command. More of it (position, flags) is derived again or kept as
+   * internal flag bits. */
+  uint16_t goal_bearing_ddeg; /* azimuth of T - P (0 at T) */
+  uint16_t goal_near_q2;     /* |T - P|^2 / 4 inside the approach's ramp
+                                (|T - P| < WF_PF_RAMP_MM), else 0xFFFF */
 } wf_state_t;
 
 /* The paper's parameters (Table 1, section 5) and this project's defaults
@@ -393,12 +403,42 @@ int wf_params_check(const wf_params_t *p);
  * on PARAMS APPLY) re-initialises so. */
 void wf_init(wf_state_t *s, const wf_params_t *p);
 
-/* One control tick: sensors in, servo pulses and status out. The encoder
- * counts and the tick are not used by the algorithm (the paper's robot has no
- * position); they are part of the input for logs and future use. Any NULL
- * pointer: out (if given) is the safe stop. */
+/* One control tick: sensors in, servo pulses and status out; exactly
+ * wf_step_output(s, p, in, out) then wf_step_update(s, p, in). The area
+ * goal does not use the encoder counts or the tick (the paper's robot has
+ * no position); the pose goals (WF_GOAL_POINT, WF_GOAL_LINE) dead-reckon
+ * with the encoders. Any NULL pointer: out (if given) is the safe stop and
+ * the state is untouched. */
 void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
              wf_output_t *out);
+
+/* The tick in two halves, output first and bookkeeping after, as a digital
+ * controller orders its sample: the decision u(k) is computed from the
+ * state as soon as the sensors arrive and sent, and the state is prepared
+ * for sample k+1 after the command is out. A caller that sends a command
+ * (the firmware: the COMMAND frame, or the servo PWM) calls
+ * wf_step_output, sends out, then calls wf_step_update with the same in;
+ * every tick both, in that order (wf_step does exactly that, so every
+ * caller gets the same run).
+ *
+ * wf_step_output: the decision (Steps 1-4, the wheel pulses, events, the
+ * paper's state). The pose goals' decision sees the pose estimate through
+ * the previous tick's encoders and azimuth (the target's bearing, the
+ * approach's ramp, arrival, Step 3's H-T line test, all prepared by the
+ * previous wf_step_update): a lag of one tick, a few mm at the paper's
+ * speeds; arrival within tolerance_mm is then detected on the tick after
+ * the pose got there. The area goal's decision reads no pose: its runs are
+ * those of the single-step core.
+ *
+ * wf_step_update: after the command is out. Pose goals only (for the area
+ * goal it changes nothing): dead reckoning with this tick's encoders and
+ * azimuth, the hit point H of a hit decided this tick, and the view of the
+ * target from the new pose for the next decision. Does nothing unless
+ * wf_step_output ran this tick's decision (invalid input, a stopped core:
+ * the state stays untouched, as wf_step_output leaves it). */
+void wf_step_output(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+                    wf_output_t *out);
+void wf_step_update(wf_state_t *s, const wf_params_t *p, const wf_input_t *in);
 
 /* The safe output: both servos at 1500 us, step WF_STEP_STOPPED. */
 void wf_output_stop(wf_output_t *out);
