@@ -64,6 +64,7 @@ if(TARGET echorig_core AND EXISTS ${ECHORIG_SOURCE_DIR}/src/core/world.cpp)
   echorig_add_gtest(test_control_equivalence
     SOURCES test_wallfollow_equivalence.cpp closed_loop.cpp reference/wallfollow_ref.c
             test_wallfollow_equivalence_v2.cpp reference/wallfollow_ref2.c
+            test_wallfollow_split.cpp
     LIBS echorig::control_config echorig::core
     LABELS unit
     TIMEOUT 300)
