@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -80,6 +81,15 @@ std::string make_tmpdir(const std::string& prefix) {
   buf.push_back('\0');
   const char* d = mkdtemp(buf.data());
   return d ? std::string(d) : std::string();
+}
+
+TempDir::TempDir(const std::string& prefix) : path_(make_tmpdir(prefix)) {}
+
+TempDir::~TempDir() {
+  const char* keep = std::getenv("ECHORIG_KEEP_TMP");
+  if (path_.empty() || (keep && *keep && std::string(keep) != "0")) return;
+  std::error_code ec;  // a file still held open must not throw from here
+  std::filesystem::remove_all(path_, ec);
 }
 
 std::string slurp(const std::string& path) {

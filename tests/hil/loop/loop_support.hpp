@@ -30,6 +30,22 @@ std::string url_for_port(int port);
 /// A fresh private directory (mkdtemp under $TMPDIR or /tmp); "" on failure.
 std::string make_tmpdir(const std::string& prefix);
 
+/// make_tmpdir's directory, removed with its contents when the object goes
+/// away, so that passing and failing runs leave nothing behind
+/// (ECHORIG_KEEP_TMP=1 in the environment keeps it, to look at a failed
+/// run's logs). path() is "" if it could not be made.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& prefix);
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 /// Whole file as a string ("" if unreadable).
 std::string slurp(const std::string& path);
 

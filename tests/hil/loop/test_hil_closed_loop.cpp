@@ -108,7 +108,8 @@ bool firmware_missing() { return kElf.empty() || access(kElf.c_str(), R_OK) != 0
 
 TEST(HilClosedLoop, FirmwareTrajectoryEqualsNativeByteForByte) {
   if (firmware_missing()) ECHORIG_HIL_SKIP("firmware ELF not built (" << kElf << ")");
-  const std::string dir = make_tmpdir("echorig-closed-loop");
+  const TempDir tmp("echorig-closed-loop");
+  const std::string& dir = tmp.path();
   ASSERT_FALSE(dir.empty());
   const RunResult native = run_echorig(dir, "native", 17960, {});
   ASSERT_EQ(native.code, 0) << native.log;
@@ -125,7 +126,8 @@ TEST(HilClosedLoop, FirmwareTrajectoryEqualsNativeByteForByte) {
 
 TEST(HilClosedLoop, StallingTheControllerSideChangesNothing) {
   if (firmware_missing()) ECHORIG_HIL_SKIP("firmware ELF not built (" << kElf << ")");
-  const std::string dir = make_tmpdir("echorig-stall");
+  const TempDir tmp("echorig-stall");
+  const std::string& dir = tmp.path();
   ASSERT_FALSE(dir.empty());
   // The sim's own lockstep command timeout (1 s by default) would still
   // act on the wall clock: long enough here that it cannot.

@@ -52,7 +52,8 @@ std::vector<std::optional<Cmd>> cmds_of(const Replay& r) {
 TEST(HilLoopEquivalence, FirmwareInEmulatorEqualsNativeControllerTickForTick) {
   if (kElf.empty() || access(kElf.c_str(), R_OK) != 0)
     ECHORIG_HIL_SKIP("firmware ELF not built (" << kElf << "): needs avr-gcc + avr-libc");
-  const std::string dir = make_tmpdir("echorig-loop-eq");
+  const TempDir tmp("echorig-loop-eq");
+  const std::string& dir = tmp.path();
   ASSERT_FALSE(dir.empty());
 
   // ---- 1. record sim + native controller
