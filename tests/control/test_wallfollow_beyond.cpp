@@ -455,7 +455,10 @@ TEST_F(Beyond, LineGoalLeavesOnTheLineFromHAlongTheHeading) {
   drive(0, 0);
   EXPECT_EQ(drive(0, 150).step, WF_STEP_FOLLOW);  // 0.3 m north, beside the line
   drive(900, 0);
-  const wf_output_t o = drive(900, 75);  // 0.15 m east: across it 0.3 m on
+  // 0.15 m east: across it 0.3 m on; the decision sees the pose through the
+  // previous tick, so the leave comes on the tick after the crossing
+  EXPECT_EQ(drive(900, 75).step, WF_STEP_FOLLOW);
+  const wf_output_t o = drive(900, 0);
   EXPECT_EQ(o.step, WF_STEP_LEAVE);
   EXPECT_TRUE(o.events & WF_EVENT_LEAVE);
 }
