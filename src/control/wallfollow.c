@@ -1615,12 +1615,17 @@ void wf_step_output(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, w
   if (s->ticks_in_step < 0xFFFFu) ++s->ticks_in_step;
 }
 
-WF_NOINLINE
-void wf_step_update(wf_state_t *s, const wf_params_t *p, const wf_input_t *in) {
-  if (!s || !p || !in || !WF_HAS_POSE(p) || !(s->flags & WF_F_POSE)) return;
+/* wf_step_update's work, apart from its test: a tick without it (the area
+ * goal's every tick) then saves no registers. */
+WF_NOINLINE static void wf_update_pose(wf_state_t *s, const wf_params_t *p, const wf_input_t *in) {
   s->flags = (uint8_t)(s->flags & ~WF_F_POSE);
   wf_pose_update(s, p, in, s->daz_ddeg);
   wf_view(s, p);
+}
+
+WF_NOINLINE
+void wf_step_update(wf_state_t *s, const wf_params_t *p, const wf_input_t *in) {
+  if (s && p && in && WF_HAS_POSE(p) && (s->flags & WF_F_POSE)) wf_update_pose(s, p, in);
 }
 
 void wf_step(wf_state_t *s, const wf_params_t *p, const wf_input_t *in, wf_output_t *out) {
