@@ -685,7 +685,8 @@ void report_cost_table(const Figures& f, double us_per_cycle, Report& rep) {
               "| %.0f | %.0f | %.0f | %.0f | %.1f us |",
               rep_n, rep_min, rep_med, rep_max, rep_med * us_per_cycle));
   rep.say(fmt("| firmware, per SENSOR tick (frame end read -> first COMMAND byte: decode + "
-              "wf_step + PWM update + encode) | %zu | %.0f | %.0f | %.0f | %.1f us |",
+              "wf_step_output + encode; the PWM update and wf_step_update follow it) | %zu "
+              "| %.0f | %.0f | %.0f | %.1f us |",
               fw.n, fw.min, fw.median, fw.max, fw.median * us_per_cycle));
   rep.say(fmt("| wf_step_output alone: the decision, SENSOR -> COMMAND (wfstep.elf, PA0 pulse, "
               "minus %.0f cycles pulse overhead) | %zu | %.0f | %.0f | %.0f | %.1f us |",
