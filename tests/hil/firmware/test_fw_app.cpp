@@ -120,6 +120,54 @@ TEST_F(FwApp, SensorFramesGiveTheSameCommandsAsWfStep) {
   EXPECT_EQ(app.st.steps, 300u);
 }
 
+// A pose goal: the firmware runs wf_step_output, answers, then
+// wf_step_update (the dead reckoning the next decision reads). A firmware
+// that skipped the update, or ran it before the decision, would answer
+// with another pose than wf_step's.
+TEST_F(FwApp, PoseGoalCommandsEqualWfStep) {
+  start();
+  link.take();
+  wf_params_t p;
+  wf_params_default(&p);
+  p.goal = WF_GOAL_POINT;
+  p.target_x_mm = 400;
+  p.target_y_mm = 2500;
+  hil_link_params_t lk{FW_DEFAULT_PERIOD_MS, FW_DEFAULT_STALE_PERIODS};
+  for (uint8_t part : {HIL_PARAMS_SCALARS, HIL_PARAMS_LEFT, HIL_PARAMS_RIGHT, HIL_PARAMS_EXT,
+                       HIL_PARAMS_APPLY}) {
+    fwtest::send_params_part(&p, &lk, part);
+    run(1);
+    auto acks = fwtest::of_type(link.take(), HIL_T_ACK);
+    ASSERT_EQ(acks.size(), 1u) << "part " << int(part);
+    hil_ack_t a{};
+    hil_frame_t f = acks[0].view();
+    ASSERT_EQ(hil_unpack_ack(&f, &a), HIL_OK);
+    ASSERT_EQ(a.code, HIL_OK) << "part " << int(part);
+  }
+  wf_state_t ref, stale;  // stale: the decisions alone, never updated
+  wf_init(&ref, &p);
+  wf_init(&stale, &p);
+  std::mt19937 rng(5);
+  int differs_without_update = 0;
+  for (uint32_t k = 1; k <= 200; ++k) {
+    wf_input_t in = input(k, rng);
+    in.azimuth_ddeg = static_cast<uint16_t>((k * 7) % 3600);  // a slow turn: the bearing matters
+    for (auto& e : in.echo_us) e = WF_NO_ECHO;                // open floor: the approach
+    wf_output_t want, alone;
+    wf_step(&ref, &p, &in, &want);
+    wf_step_output(&stale, &p, &in, &alone);
+    hil_command_t got = exchange(in);
+    ASSERT_EQ(got.out.left_pulse_us, want.left_pulse_us) << "tick " << k;
+    ASSERT_EQ(got.out.right_pulse_us, want.right_pulse_us) << "tick " << k;
+    ASSERT_EQ(got.out.step, want.step) << "tick " << k;
+    ASSERT_EQ(got.out.events, want.events) << "tick " << k;
+    ASSERT_EQ(got.out.v2_mrad_s, want.v2_mrad_s) << "tick " << k;
+    if (alone.v2_mrad_s != want.v2_mrad_s || alone.left_pulse_us != want.left_pulse_us)
+      ++differs_without_update;
+  }
+  EXPECT_GT(differs_without_update, 0);  // the update really mattered
+}
+
 TEST_F(FwApp, StaleSensorsStopAfterNPeriodsAndRecover) {
   start();
   std::mt19937 rng(3);
