@@ -61,8 +61,11 @@ int board_posix_open(const char *path, uint32_t baud) {
   }
   fd = open(path, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return -1;
+  /* A character device must be a terminal: /dev/null would end the run at
+   * once as a hang-up, /dev/zero would feed NUL delimiters for ever. */
   if (fstat(fd, &st) != 0 ||
-      (!S_ISCHR(st.st_mode) && !S_ISFIFO(st.st_mode) && !S_ISSOCK(st.st_mode))) {
+      (!S_ISCHR(st.st_mode) && !S_ISFIFO(st.st_mode) && !S_ISSOCK(st.st_mode)) ||
+      (S_ISCHR(st.st_mode) && !isatty(fd))) {
     close(fd);
     errno = ENOTTY;
     return -1;

@@ -6,7 +6,8 @@
  *
  * Exit: 0 on SIGINT/SIGTERM or when the link hangs up (pty master closed,
  * device gone), 1 if the port cannot be opened, 2 for bad flags or a port
- * that is not a device (a regular file or a directory). */
+ * that is not a terminal, FIFO or socket (a regular file, a directory,
+ * /dev/null). */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <signal.h>
@@ -29,8 +30,9 @@ static void usage(FILE *f) {
           "usage: echorig-fw-host --port PTY_OR_DEVICE [--baud N] [--verbose]\n"
           "  The echorig ATmega162 firmware (HIL mode) built for the host:\n"
           "  answers SENSOR frames with COMMAND frames over the serial link.\n"
-          "  --port PATH  pty slave or serial device (opened raw 8N1); a regular\n"
-          "               file or a directory is refused\n"
+          "  --port PATH  pty slave or serial device (opened raw 8N1), or a FIFO\n"
+          "               or socket; a regular file, a directory or a device\n"
+          "               that is not a terminal (/dev/null) is refused\n"
           "  --baud N     one of 9600 19200 38400 57600 115200 230400 460800\n"
           "               500000 921600 1000000 (default 115200; the line speed\n"
           "               is only set on a terminal)\n"
@@ -113,8 +115,8 @@ static int open_port(const struct options *o) {
             o->baud);
   else if (e == ENOTTY)
     fprintf(stderr,
-            "echorig-fw-host: --port '%s': not a serial device, pty or FIFO "
-            "(regular files and directories are refused)\n",
+            "echorig-fw-host: --port '%s': not a serial device, pty, FIFO or socket "
+            "(regular files, directories and non-terminal devices are refused)\n",
             o->port);
   else
     fprintf(stderr, "echorig-fw-host: cannot open port '%s': %s\n", o->port, strerror(e));

@@ -182,4 +182,12 @@ TEST(FwHostPty, RegularFileOrDirectoryAsPortIsRefusedAndLeftUntouched) {
   EXPECT_EQ(spawn_fw({ECHORIG_FW_HOST, "--port", dir.path()}).wait(5.0), 2);
 }
 
+// A character device that is not a terminal is no link either: /dev/null
+// reads as an instant hang-up (exit 0, as if the run had ended), /dev/zero
+// as an endless stream of frame delimiters (never exits).
+TEST(FwHostPty, CharacterDeviceThatIsNotATerminalIsRefused) {
+  EXPECT_EQ(spawn_fw({ECHORIG_FW_HOST, "--port", "/dev/null"}).wait(5.0), 2);
+  EXPECT_EQ(spawn_fw({ECHORIG_FW_HOST, "--port", "/dev/zero"}).wait(5.0), 2);
+}
+
 }  // namespace
