@@ -22,9 +22,11 @@ int main(int argc, char** argv) {
   const echorig::run::RunCommandLine cl = echorig::run::parse_run_command_line(argc, argv);
   switch (cl.action) {
     case RunAction::Usage:
-      std::cerr << echorig::run::run_usage();
+      std::cerr << echorig::run::commands_usage() << echorig::run::run_usage();
       return 2;
     case RunAction::Help:
+      // `echorig --help` lists every command; `echorig run --help` is run's alone.
+      if (std::string(argv[1]) != "run") std::cout << echorig::run::commands_usage();
       std::cout << echorig::run::run_usage();
       return 0;
     case RunAction::Version:

@@ -148,6 +148,15 @@ const char* const kDescription =
 
 }  // namespace
 
+std::string commands_usage() {
+  return "Usage: echorig COMMAND ...\n"
+         "Commands:\n"
+         "  run [SCENARIO] [OPTIONS]   one experiment as separate processes (below)\n"
+         "  sweep SPEC [OPTIONS]       many runs in-process from a sweep spec\n"
+         "                             (echorig sweep --help; echorig sweep merge --help)\n"
+         "  --version                  the version\n\n";
+}
+
 std::string run_usage() {
   RunOptions o;
   std::string kind, scenario;
@@ -173,7 +182,7 @@ RunCommandLine parse_run_command_line(int argc, const char* const* argv) {
   }
   if (cmd != "run") {
     r.action = RunAction::Error;
-    r.error = "unknown command '" + cmd + "' (the command is 'run')";
+    r.error = "unknown command '" + cmd + "' (the commands are 'run' and 'sweep')";
     return r;
   }
   std::string kind, scenario;

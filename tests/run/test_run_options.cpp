@@ -42,6 +42,13 @@ TEST(RunOptions, CommandsWithoutRun) {
   const auto r = parse({"walk"});
   EXPECT_EQ(r.action, RunAction::Error);
   EXPECT_NE(r.error.find("unknown command 'walk'"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("'sweep'"), std::string::npos) << r.error;
+}
+
+TEST(RunOptions, CommandsUsageNamesRunAndSweep) {
+  const std::string u = echorig::run::commands_usage();
+  EXPECT_NE(u.find("  run "), std::string::npos) << u;
+  EXPECT_NE(u.find("  sweep "), std::string::npos) << u;
 }
 
 TEST(RunOptions, HelpAfterRunAndAfterGoodFlags) {

@@ -59,6 +59,9 @@ struct RunCommandLine {
 /// The usage text (`echorig run --help`), generated from the flags.
 std::string run_usage();
 
+/// The list of commands (`echorig --help` prints it before run_usage()).
+std::string commands_usage();
+
 /// Parses the whole command line (argv[0] = program, argv[1] = command).
 /// Checks the form of every flag value and their combinations; does not
 /// look at files. The first problem found is reported.
