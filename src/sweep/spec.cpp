@@ -115,6 +115,7 @@ std::string SweepSpec::Impl::load_base(const Where& w, const YAML::Node& n, Fami
   f.target_radius = sc.target.radius;
   f.robot_radius = 0.5 * std::hypot(sc.robot.length, sc.robot.width) + std::fabs(sc.robot.axle_offset);
   f.base_seed = sc.sim.seed;
+  f.effective_yaml = scenario_to_yaml(sc);
   const YAML::Node root = YAML::Load(text);
   if (!root.IsMap()) detail::fail(w, n, "the base scenario is not a map of keys");
   return text;

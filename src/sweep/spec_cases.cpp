@@ -79,13 +79,15 @@ GenerateParams SweepSpec::Impl::parse_generate(const Where& w, const YAML::Node&
 
 // ---------------------------------------------------------------- cases
 void SweepSpec::Impl::apply_value(YAML::Node& root, const std::vector<PathPart>& key_path,
-                                  const std::string& value, const Where& w, int line) const {
-  const std::string why = detail::set_at_path(root, key_path, YAML::Load(value));
+                                  const std::string& value, const Where& w, int line,
+                                  const Family& fam) const {
+  const std::string why =
+      detail::set_at_path(root, key_path, YAML::Load(value), &fam.effective_yaml);
   if (!why.empty()) throw ScenarioError(w.file, w.key, why, line);
 }
 
-void SweepSpec::Impl::apply(YAML::Node& root, const Setting& s) const {
-  apply_value(root, s.path, s.value, s.where, s.line);
+void SweepSpec::Impl::apply(YAML::Node& root, const Setting& s, const Family& fam) const {
+  apply_value(root, s.path, s.value, s.where, s.line, fam);
 }
 
 Case SweepSpec::Impl::build(int64_t index, YAML::Node& root, bool draw_random) const {
@@ -99,8 +101,8 @@ Case SweepSpec::Impl::build(int64_t index, YAML::Node& root, bool draw_random) c
   c.family = fam.name;
   c.seed = seeds.empty() ? fam.base_seed : seeds[static_cast<size_t>(seed_i)];
   root = YAML::Load(fam.base_yaml);
-  for (const Setting& s : set) apply(root, s);
-  for (const Setting& s : fam.set) apply(root, s);
+  for (const Setting& s : set) apply(root, s, fam);
+  for (const Setting& s : fam.set) apply(root, s, fam);
   // Grid digits: the first key varies slowest.
   std::vector<size_t> digit(grid.size());
   int64_t g = grid_i;
@@ -109,7 +111,8 @@ Case SweepSpec::Impl::build(int64_t index, YAML::Node& root, bool draw_random) c
     g /= static_cast<int64_t>(grid[k].values.size());
   }
   for (size_t k = 0; k < grid.size(); ++k) {
-    apply_value(root, grid[k].path, grid[k].values[digit[k]], grid[k].where, grid[k].lines[digit[k]]);
+    apply_value(root, grid[k].path, grid[k].values[digit[k]], grid[k].where, grid[k].lines[digit[k]],
+                fam);
     c.varied.emplace_back(grid[k].key, grid[k].labels[digit[k]]);
   }
   Rng rng(derive_stream_seed(derive_stream_seed(seed, static_cast<uint64_t>(index)), kStreamRandom));
@@ -126,7 +129,7 @@ Case SweepSpec::Impl::build(int64_t index, YAML::Node& root, bool draw_random) c
     } else {
       v = fmt_g(r.range.lo + (r.range.hi - r.range.lo) * u);
     }
-    apply_value(root, r.path, v, r.where, r.line);
+    apply_value(root, r.path, v, r.where, r.line, fam);
     c.varied.emplace_back(r.key, v);
   }
   root["sim"]["seed"] = std::to_string(c.seed);
@@ -253,8 +256,8 @@ void SweepSpec::Impl::check_cases() const {
   auto try_case = [&](int64_t index, const Where& w, int line, const std::vector<Setting>& extra) {
     YAML::Node root;
     Case c = build(index, root, false);
-    for (const Setting& s : extra) apply(root, s);
     const Family& fam = families[static_cast<size_t>(index / nseeds / grid_size)];
+    for (const Setting& s : extra) apply(root, s, fam);
     try {
       finish(c, root, fam);
     } catch (const ScenarioError& e) {

@@ -32,6 +32,10 @@ struct Setting {
 struct Family {
   std::string name;
   std::string base_yaml;  // YAML text of the base scenario ("{}" = built-in)
+  // Every value of the base, defaults written out: a key path into a list
+  // the base leaves at its default (obstacles[0]... of the built-in) starts
+  // from that default list.
+  std::string effective_yaml;
   double target_radius = 0.4, robot_radius = 0.1;
   uint64_t base_seed = 1;
   std::vector<Setting> set;
@@ -98,9 +102,9 @@ struct SweepSpec::Impl {
   // The case's scenario YAML (no layout yet) and its varied values.
   // draw_random false: the random keys keep the base value (load-time checks).
   Case build(int64_t index, YAML::Node& root, bool draw_random = true) const;
-  void apply(YAML::Node& root, const Setting& s) const;
+  void apply(YAML::Node& root, const Setting& s, const Family& fam) const;
   void apply_value(YAML::Node& root, const std::vector<PathPart>& key_path, const std::string& value,
-                   const Where& w, int line) const;
+                   const Where& w, int line, const Family& fam) const;
   Case finish(Case c, const YAML::Node& root, const Family& fam) const;
 };
 

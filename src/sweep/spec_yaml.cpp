@@ -104,8 +104,30 @@ std::vector<PathPart> parse_key_path(const Where& w, const YAML::Node& at, const
   return out;
 }
 
+namespace {
+
+// The node at path[0..end) of the YAML text `text`, or an undefined node.
+YAML::Node node_at(const std::string& text, const std::vector<PathPart>& path, size_t end) {
+  YAML::Node cur = YAML::Load(text);
+  for (size_t i = 0; i < end && cur; ++i) {
+    const PathPart& p = path[i];
+    if (p.index >= 0) {
+      if (!cur.IsSequence() || static_cast<size_t>(p.index) >= cur.size()) return YAML::Node();
+      YAML::Node next = cur[static_cast<size_t>(p.index)];
+      cur.reset(next);
+    } else {
+      if (!cur.IsMap() || !cur[p.key]) return YAML::Node();
+      YAML::Node next = cur[p.key];
+      cur.reset(next);
+    }
+  }
+  return cur;
+}
+
+}  // namespace
+
 std::string set_at_path(YAML::Node& root, const std::vector<PathPart>& path,
-                        const YAML::Node& value) {
+                        const YAML::Node& value, const std::string* defaults_yaml) {
   YAML::Node cur;
   cur.reset(root);
   for (size_t i = 0; i < path.size(); ++i) {
@@ -127,7 +149,13 @@ std::string set_at_path(YAML::Node& root, const std::vector<PathPart>& path,
       cur[p.key] = value;
       return "";
     }
-    if (!cur[p.key] || cur[p.key].IsNull()) cur[p.key] = YAML::Node(YAML::NodeType::Map);
+    if (!cur[p.key] || cur[p.key].IsNull()) {
+      const YAML::Node dflt = path[i + 1].index >= 0 && defaults_yaml
+                                  ? node_at(*defaults_yaml, path, i + 1)
+                                  : YAML::Node();
+      cur[p.key] = dflt && dflt.IsSequence() ? YAML::Clone(dflt)
+                                             : YAML::Node(YAML::NodeType::Map);
+    }
     YAML::Node next = cur[p.key];
     cur.reset(next);
   }

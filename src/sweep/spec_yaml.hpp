@@ -41,9 +41,11 @@ struct PathPart {
 std::vector<PathPart> parse_key_path(const Where& w, const YAML::Node& at, const std::string& path);
 
 // Sets `value` at `path` in `root` (maps are created on the way; a sequence
-// index must exist). Returns "" or what is wrong.
+// index must exist). A list that `root` does not hold (the base leaves it at
+// its default) is first copied from `defaults_yaml` (the base's values, every
+// default written out) when given. Returns "" or what is wrong.
 std::string set_at_path(YAML::Node& root, const std::vector<PathPart>& path,
-                        const YAML::Node& value);
+                        const YAML::Node& value, const std::string* defaults_yaml = nullptr);
 
 // YAML text of a node (for storing values as immutable text).
 std::string emit(const YAML::Node& n);

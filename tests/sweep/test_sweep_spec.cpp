@@ -84,6 +84,26 @@ TEST(SweepSpec, BadSeedsRangeAndShapes) {
             std::string::npos);
 }
 
+// The built-in base (and a file that leaves `obstacles` at its default)
+// holds the paper's hexagon: obstacles[0] is there to vary, as the README's
+// key list says, and every other key of it keeps its default.
+TEST(SweepSpec, KeyIntoADefaultListOfTheBaseStartsFromThatList) {
+  const SweepSpec s = SweepSpec::parse(
+      "name: r\ngrid:\n  obstacles[0].rotation_deg: [0, 30]\n", "r.yaml");
+  ASSERT_EQ(s.size(), 2);
+  const Scenario dflt = default_scenario();
+  const Case c = s.make_case(1);
+  ASSERT_EQ(c.scenario.obstacles.size(), 1u);
+  EXPECT_EQ(c.scenario.obstacles[0].type, dflt.obstacles[0].type);
+  EXPECT_DOUBLE_EQ(c.scenario.obstacles[0].radius, dflt.obstacles[0].radius);
+  EXPECT_EQ(c.scenario.obstacles[0].sides, dflt.obstacles[0].sides);
+  EXPECT_DOUBLE_EQ(c.scenario.obstacles[0].rotation_deg, 30.0);
+  EXPECT_TRUE(scenarios_equal(load_scenario_string(c.yaml, "x.yaml"), c.scenario));
+  // Still only the indices the default list has.
+  EXPECT_NE(error_of("grid:\n  obstacles[1].radius: [0.3]\n").find("does not exist"),
+            std::string::npos);
+}
+
 TEST(SweepSpec, CountsAndDecomposesCases) {
   const SweepSpec s = SweepSpec::parse(
       "name: g\nseeds: [5, 6, 7]\ngrid:\n  controller.v2_limit: [0.2, 0.25]\n"
