@@ -218,6 +218,10 @@ void SweepSpec::Impl::parse_criteria(const Where& w, const YAML::Node& n) {
   detail::check_keys(w, n, {"wall_mean_within", "wall_min_at_least", "leave_y_above"});
   if (n["wall_mean_within"])
     criteria.wall_mean_within = detail::read_number(w.sub("wall_mean_within"), n["wall_mean_within"]);
+  // A negative tolerance no case can meet: every case would fail quietly.
+  if (criteria.wall_mean_within && *criteria.wall_mean_within < 0.0)
+    detail::fail(w.sub("wall_mean_within"), n["wall_mean_within"],
+                 "must be >= 0 m (|mean wall distance - d| is never negative)");
   if (n["wall_min_at_least"])
     criteria.wall_min_at_least =
         detail::read_number(w.sub("wall_min_at_least"), n["wall_min_at_least"]);

@@ -82,6 +82,8 @@ TEST(SweepSpec, BadSeedsRangeAndShapes) {
   EXPECT_NE(error_of("[1, 2]\n").find("map"), std::string::npos);
   EXPECT_NE(error_of("grid:\n  obstacles[3].radius: [0.3]\n").find("does not exist"),
             std::string::npos);
+  EXPECT_NE(error_of("criteria: {wall_mean_within: -0.01}\n").find("criteria.wall_mean_within"),
+            std::string::npos);
 }
 
 // The built-in base (and a file that leaves `obstacles` at its default)
