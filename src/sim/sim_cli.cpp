@@ -1,6 +1,7 @@
 #include "sim_cli.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -40,6 +41,13 @@ std::string check_duration(const std::string& v) {
   return {};
 }
 
+// CLI11's NonNegativeNumber names its range up to DBL_MAX in 300 digits.
+std::string check_give_up(const std::string& v) {
+  const std::optional<double> d = cli::parse_decimal(v);
+  if (!d || !(*d >= 0.0)) return "expected seconds >= 0 (0 = never), got \"" + v + "\"";
+  return {};
+}
+
 }  // namespace
 
 void add_sim_flags(CLI::App& app, SimOptions& o) {
@@ -62,7 +70,7 @@ void add_sim_flags(CLI::App& app, SimOptions& o) {
   app.add_option("--lockstep-give-up", o.give_up_s,
                  "lockstep: end the run as failed after S s of wall time without the "
                  "awaited WHEEL_CMD (0 = never)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Validator(check_give_up, "S", "seconds"))
       ->capture_default_str();
   app.add_option("--start-gate", o.start_gate,
                  "before opening LCM, wait until one byte can be read from this FIFO "
@@ -73,6 +81,14 @@ void add_sim_flags(CLI::App& app, SimOptions& o) {
 }
 
 int wait_start_gate(const std::string& path) {
+  // Only a FIFO holds the sim until its byte: a directory cannot be read and
+  // a regular file opens the gate at once.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISFIFO(st.st_mode)) {
+    std::fprintf(stderr, "echorig-sim: --start-gate: \"%s\" is not a FIFO (mkfifo)\n",
+                 path.c_str());
+    return cli::kExitBadInput;
+  }
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     std::fprintf(stderr, "echorig-sim: --start-gate: cannot open \"%s\": %s\n", path.c_str(),

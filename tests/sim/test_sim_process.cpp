@@ -326,6 +326,14 @@ TEST(SimProcess, BadFlagsExitTwoAndHelpExitsZero) {
     EXPECT_EQ(sim.wait(10.0), 2) << "--run-id \"" << id << "\"";
     EXPECT_NE(sim.stderr_text().find("--run-id"), std::string::npos) << sim.stderr_text();
   }
+  for (const char* g : {"-1", "inf", "nan", "x"}) {
+    SimProcess sim(dir, {"--lockstep-give-up", g, "--lcm-url", url_for(port)});
+    EXPECT_EQ(sim.wait(10.0), 2) << "--lockstep-give-up " << g;
+    // One short line that says what is allowed (not a 300-digit range).
+    EXPECT_NE(sim.stderr_text().find("expected seconds >= 0"), std::string::npos)
+        << sim.stderr_text();
+    EXPECT_LT(sim.stderr_text().size(), 300u) << sim.stderr_text();
+  }
   for (const char* u : {"bogus://x", "no-provider"}) {
     SimProcess sim(dir, {"--lcm-url", u});
     EXPECT_EQ(sim.wait(10.0), 2) << u;
@@ -602,4 +610,11 @@ TEST(SimProcess, StartGateHoldsTheSimUntilItsByteAndAClosedGateEndsIt) {
 
   SimProcess sim3(dir, {scn, "--lcm-url", url_for(port), "--start-gate", dir.file("none")});
   EXPECT_EQ(sim3.wait(10.0), 2);
+  // Not a FIFO: bad input, not a gate that "closed" (a directory) or opens
+  // at once (a regular file).
+  SimProcess sim4(dir, {scn, "--lcm-url", url_for(port), "--start-gate", dir.path()});
+  EXPECT_EQ(sim4.wait(10.0), 2) << sim4.stderr_text();
+  EXPECT_NE(sim4.stderr_text().find("not a FIFO"), std::string::npos) << sim4.stderr_text();
+  SimProcess sim5(dir, {scn, "--lcm-url", url_for(port), "--start-gate", scn});
+  EXPECT_EQ(sim5.wait(10.0), 2) << sim5.stderr_text();
 }
