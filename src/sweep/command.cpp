@@ -163,7 +163,14 @@ int sweep_main(int argc, char** argv) {
                  "`echorig run --controller firmware` (the firmware in the emulated ATmega162, "
                  "a child process per case, about 1 s each)");
   app.add_option("--export-case", f.export_case, "write case I as DIR/<case>.yaml and exit")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            // (CLI11's NonNegativeNumber names its range up to DBL_MAX in 300 digits.)
+            return !v.empty() && v.find_first_not_of("0123456789") == std::string::npos
+                       ? std::string()
+                       : "expected a case index 0, 1, 2, ..., got \"" + v + "\"";
+          },
+          "I"));
   app.add_flag("--keep-trajectories", f.keep_trajectories,
                "also write DIR/trajectories/<case>.csv for every case");
   app.add_flag("--quiet,-q", f.quiet, "no progress, no summary line");

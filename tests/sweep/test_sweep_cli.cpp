@@ -192,6 +192,14 @@ TEST(SweepCli, BadInputExits2WithFileKeyAndLine) {
   EXPECT_EQ(sh(kBin + " sweep " + kSpecs + "/small.yaml --shard 4/3 2>/dev/null"), 2);
   EXPECT_EQ(sh(kBin + " sweep " + kSpecs + "/small.yaml --jobs 0 2>/dev/null"), 2);
   EXPECT_EQ(sh(kBin + " sweep " + kSpecs + "/small.yaml --export-case 99 --out " + d + " 2>/dev/null"), 2);
+  for (const char* bad : {"-1", "1.5", "x"}) {
+    EXPECT_EQ(sh(kBin + " sweep " + kSpecs + "/small.yaml --export-case " + bad + " --out " + d +
+                 " 2> " + d + "/err"),
+              2)
+        << bad;
+    const std::string e = slurp(d + "/err");
+    EXPECT_NE(e.find("expected a case index"), std::string::npos) << e;
+  }
   EXPECT_EQ(sh(kBin + " sweep merge --out " + d + "/m 2>/dev/null"), 2);
   EXPECT_EQ(sh(kBin + " sweep merge " + d + " --out " + d + "/m 2>/dev/null"), 2);
   EXPECT_EQ(sh(kBin + " sweep --help > /dev/null"), 0);
