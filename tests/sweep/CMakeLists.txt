@@ -57,3 +57,8 @@ if(TARGET echorig AND TARGET echorig-avr AND TARGET echorig-hil AND ECHORIG_FW_A
             ${CMAKE_CURRENT_SOURCE_DIR}/specs/firmware.yaml)
   set_tests_properties(sweep.firmware_equals_native PROPERTIES LABELS hil TIMEOUT 240)
 endif()
+
+# scripts/sweep-failure-kinds and scripts/dev: --help and bad arguments.
+add_test(NAME sweep.scripts_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts_cli.sh ${ECHORIG_SOURCE_DIR})
+set_tests_properties(sweep.scripts_cli PROPERTIES LABELS unit TIMEOUT 60)
