@@ -8,7 +8,8 @@ add_library(echorig_bridge STATIC
   codec_mission.cpp
   codec_hil.cpp
   codec_any.cpp
-  tick_assembler.cpp)
+  tick_assembler.cpp
+  outbox.cpp)
 add_library(echorig::bridge ALIAS echorig_bridge)
 target_include_directories(echorig_bridge PUBLIC "${ECHORIG_SOURCE_DIR}/include")
 target_link_libraries(echorig_bridge

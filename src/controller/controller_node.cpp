@@ -13,19 +13,7 @@ namespace controller {
 
 namespace bb = echorig::bridge;
 
-namespace {
-
-std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string format(const char* fmt, ...) {
-  char buf[512];
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
-  va_end(ap);
-  return buf;
-}
-
-}  // namespace
+using bb::textf;
 
 ControllerNode::ControllerNode(const wf_params_t& params, ControllerNodeConfig config)
     : params_(params), cfg_(config), run_id_(config.run_id) {
@@ -48,7 +36,7 @@ void ControllerNode::drop(const char* channel, const std::string& why) {
   ++counters_.dropped;
   if (counters_.dropped <= 10 || counters_.dropped % 100 == 0)
     log(bb::LogLine::Info,
-        format("dropped message %d on %s: %s", counters_.dropped, channel, why.c_str()));
+        textf("dropped message %d on %s: %s", counters_.dropped, channel, why.c_str()));
 }
 
 bool ControllerNode::follow(int64_t id, int64_t tick, const char* what) {
@@ -59,7 +47,7 @@ bool ControllerNode::follow(int64_t id, int64_t tick, const char* what) {
       return false;
     }
     run_id_ = id;
-    log(bb::LogLine::Info, format("following run %lld (from its %s)", static_cast<long long>(id), what));
+    log(bb::LogLine::Info, textf("following run %lld (from its %s)", static_cast<long long>(id), what));
     return true;
   }
   if (id == run_id_) return true;
@@ -67,7 +55,7 @@ bool ControllerNode::follow(int64_t id, int64_t tick, const char* what) {
   if (counters_.other_run_id == 0) {
     counters_.other_run_id = id;
     log(bb::LogLine::Warn,
-        format("warning: another run (run id %lld) is on this LCM URL (its %s seen); following "
+        textf("warning: another run (run id %lld) is on this LCM URL (its %s seen); following "
                "run %lld only",
                static_cast<long long>(id), what, static_cast<long long>(run_id_)));
   }
@@ -116,7 +104,7 @@ void ControllerNode::on_part(const char* channel, const bb::Decoded<bb::InRun<Pa
 void ControllerNode::ready(const SensorFrame& f, int64_t now_us) {
   if (cfg_.scenario && cfg_.lockstep && !counters_.mission_seen) {
     if (!held_)
-      log(bb::LogLine::Info, format("tick %lld complete before the run's MISSION: waiting for it",
+      log(bb::LogLine::Info, textf("tick %lld complete before the run's MISSION: waiting for it",
                                     static_cast<long long>(f.tick)));
     held_ = f;
     return;
@@ -133,10 +121,10 @@ void ControllerNode::on_mission(const void* data, size_t size, int64_t now_us) {
   cfg_.lockstep = m.lockstep;
   std::string diff;
   if (std::fabs(m.target_azimuth_deg - cfg_.target_azimuth_deg) > 1e-9)
-    diff += format(" target azimuth %.3f deg (mine %.3f deg);", m.target_azimuth_deg,
+    diff += textf(" target azimuth %.3f deg (mine %.3f deg);", m.target_azimuth_deg,
                    cfg_.target_azimuth_deg);
   if (std::fabs(m.control_period_s - cfg_.control_period_s) > 1e-9)
-    diff += format(" control period %.4f s (mine %.4f s);", m.control_period_s,
+    diff += textf(" control period %.4f s (mine %.4f s);", m.control_period_s,
                    cfg_.control_period_s);
   if (!diff.empty()) {
     counters_.mission_mismatch = true;
@@ -185,7 +173,7 @@ void ControllerNode::apply_mission(const bb::Mission& m) {
   wf_init(&state_, &params_);
   counters_.mission_applied = true;
   log(bb::LogLine::Info,
-      format("MISSION of run \"%s\": target (%.3f, %.3f) m, azimuth %.1f deg",
+      textf("MISSION of run \"%s\": target (%.3f, %.3f) m, azimuth %.1f deg",
              m.scenario_name.c_str(), m.target_x, m.target_y, m.target_azimuth_deg));
 }
 
@@ -194,7 +182,7 @@ void ControllerNode::on_sim_event(const void* data, size_t size) {
   if (!d) return drop(bb::kChannelSimEvent, d.error);
   if (run_id_ == 0 || d->run_id != run_id_) return;
   if (d->msg.type != SimEventType::RunFinished) return;
-  log(bb::LogLine::Info, format("RUN_FINISHED (%s) at tick %lld", d->msg.detail.c_str(),
+  log(bb::LogLine::Info, textf("RUN_FINISHED (%s) at tick %lld", d->msg.detail.c_str(),
                                 static_cast<long long>(d->msg.tick)));
   finished_ = true;
 }
@@ -204,7 +192,7 @@ void ControllerNode::act(const SensorFrame& f, int64_t now_us) {
   if (stale_) {
     stale_ = false;
     log(bb::LogLine::Warn,
-        format("sensors back at tick %lld, resuming", static_cast<long long>(f.tick)));
+        textf("sensors back at tick %lld, resuming", static_cast<long long>(f.tick)));
   }
   const wf_input_t in = to_core_input(f);
   wf_output_t out{};
@@ -215,10 +203,10 @@ void ControllerNode::act(const SensorFrame& f, int64_t now_us) {
   publish(f.tick, f.utime, out, false);
   if (out.events & WF_EVENT_HIT)
     log(bb::LogLine::Info,
-        format("tick %lld: obstacle ahead (H), Step 2", static_cast<long long>(f.tick)));
+        textf("tick %lld: obstacle ahead (H), Step 2", static_cast<long long>(f.tick)));
   if (out.events & WF_EVENT_LEAVE)
     log(bb::LogLine::Info,
-        format("tick %lld: leave heading (L), Step 4", static_cast<long long>(f.tick)));
+        textf("tick %lld: leave heading (L), Step 4", static_cast<long long>(f.tick)));
 }
 
 void ControllerNode::publish(int64_t tick, int64_t utime, const wf_output_t& out, bool stale) {
@@ -250,13 +238,13 @@ void ControllerNode::on_timer(int64_t now_us) {
     last_stop_us_ = now_us;
     if (cfg_.lockstep) {
       log(bb::LogLine::Warn,
-          format("no complete sensor tick for %.2f s (last tick %lld): the sim is slow or "
+          textf("no complete sensor tick for %.2f s (last tick %lld): the sim is slow or "
                  "paused; lockstep, so nothing is sent",
                  static_cast<double>(since) * 1e-6, static_cast<long long>(last_tick_)));
       return;
     }
     log(bb::LogLine::Warn,
-        format("no complete sensor tick for %.2f s (last tick %lld): sensors stale, commanding "
+        textf("no complete sensor tick for %.2f s (last tick %lld): sensors stale, commanding "
                "stop (1500/1500 us)",
                static_cast<double>(since) * 1e-6, static_cast<long long>(last_tick_)));
   } else if (cfg_.lockstep || now_us - last_stop_us_ < timeout_us_) {

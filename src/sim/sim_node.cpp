@@ -16,15 +16,7 @@ namespace bb = echorig::bridge;
 
 namespace {
 
-std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string format(const char* fmt, ...) {
-  char buf[512];
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
-  va_end(ap);
-  return buf;
-}
+using bb::textf;
 
 int64_t to_us(double s) { return static_cast<int64_t>(std::llround(s * 1e6)); }
 
@@ -40,7 +32,7 @@ const char* state_csv_header() {
 }
 
 std::string state_csv_row(const RobotState& s) {
-  return format("%lld,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%.9g\n",
+  return textf("%lld,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%.9g\n",
                 static_cast<long long>(s.tick), static_cast<double>(s.utime) * 1e-6, s.x, s.y,
                 s.theta, s.v, s.omega, s.applied.left_pulse_us, s.applied.right_pulse_us,
                 s.in_contact ? 1 : 0, s.obstacle_distance_m);
@@ -113,7 +105,7 @@ std::vector<RobotState> SimNode::take_states() {
 
 void SimNode::publish_event(const SimEvent& e) {
   out_.datagrams.push_back(bb::to_datagram(cfg_.run_id, e));
-  log(bb::LogLine::Info, format("tick %lld t=%.3f s %s %s", static_cast<long long>(e.tick),
+  log(bb::LogLine::Info, textf("tick %lld t=%.3f s %s %s", static_cast<long long>(e.tick),
                                 static_cast<double>(e.utime) * 1e-6, bb::sim_event_name(e.type),
                                 e.detail.c_str()));
 }
@@ -184,14 +176,14 @@ void SimNode::enter_timeout() {
   timed_out_ = true;
   ++counters_.timeouts;
   own_event(SimEventType::CommandTimeout,
-            format("no WHEEL_CMD for %.3f s: servos stopped", timeout_s_));
+            textf("no WHEEL_CMD for %.3f s: servos stopped", timeout_s_));
 }
 
 void SimNode::note_other_run(int64_t id, const char* what) {
   if (counters_.other_run_id != 0) return;
   counters_.other_run_id = id;
   log(bb::LogLine::Warn,
-      format("warning: another run (run id %lld) is on this LCM URL (its %s seen); its messages "
+      textf("warning: another run (run id %lld) is on this LCM URL (its %s seen); its messages "
              "are ignored. Runs sharing a URL need distinct run ids.",
              static_cast<long long>(id), what));
 }
@@ -266,11 +258,11 @@ void SimNode::on_timer(int64_t now_us) {
     return;
   }
   if (give_up_us_ > 0 && now_us - waiting_since_us_ >= give_up_us_) {
-    std::string why = format("no WHEEL_CMD for tick %lld in %.1f s of wall time: giving up, the "
+    std::string why = textf("no WHEEL_CMD for tick %lld in %.1f s of wall time: giving up, the "
                              "run failed",
                              static_cast<long long>(want_tick_), cfg_.give_up_s);
     if (counters_.other_run_id != 0)
-      why += format(" (another run, run id %lld, is on this LCM URL)",
+      why += textf(" (another run, run id %lld, is on this LCM URL)",
                     static_cast<long long>(counters_.other_run_id));
     log(bb::LogLine::Error, why);
     return finish("give-up");

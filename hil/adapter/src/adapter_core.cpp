@@ -14,15 +14,7 @@ namespace hil {
 
 namespace {
 
-std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
-std::string fmt(const char* f, ...) {
-  char buf[512];
-  va_list ap;
-  va_start(ap, f);
-  std::vsnprintf(buf, sizeof buf, f, ap);
-  va_end(ap);
-  return buf;
-}
+using bridge::textf;
 
 constexpr size_t kMaxLatencySamples = 1000000;  // 28 h at 100 ms
 
@@ -54,7 +46,7 @@ std::string reset_cause_text(uint8_t cause) {
   }
   if (cause & 0x60u) {
     if (!s.empty()) s += "+";
-    s += fmt("0x%02x", cause & 0x60u);
+    s += textf("0x%02x", cause & 0x60u);
   }
   return s.empty() ? "unknown" : s;
 }
@@ -121,7 +113,7 @@ void AdapterCore::send_frame(const uint8_t* wire, size_t n) {
   if (n == 0 || state_ == LinkState::Disconnected) return;
   if (tx_.size() + n > cfg_.max_tx_backlog) {
     // The device is not taking bytes: old bytes are worthless now.
-    log(LogLine::Warn, fmt("device %s: %zu bytes not written, dropped (device not draining)",
+    log(LogLine::Warn, textf("device %s: %zu bytes not written, dropped (device not draining)",
                            cfg_.port.c_str(), tx_.size()));
     tx_.clear();
   }
@@ -146,7 +138,7 @@ void AdapterCore::on_disconnected(int64_t now_us, const std::string& why) {
   (void)now_us;
   if (state_ == LinkState::Disconnected) return;
   flush_error_log(now_us, true);
-  log(LogLine::Warn, fmt("device %s lost (%s): reconnecting", cfg_.port.c_str(), why.c_str()));
+  log(LogLine::Warn, textf("device %s lost (%s): reconnecting", cfg_.port.c_str(), why.c_str()));
   give_up_all("device lost");
   state_ = LinkState::Disconnected;
   tx_.clear();
@@ -179,7 +171,7 @@ void AdapterCore::link_up(int64_t now_us) {
   state_ = LinkState::Running;
   configured_ = true;
   ++params_loads_;
-  log(LogLine::Info, fmt("link up: parameters applied on the MCU (load %lld)",
+  log(LogLine::Info, textf("link up: parameters applied on the MCU (load %lld)",
                          static_cast<long long>(params_loads_)));
   if (cfg_.lockstep && pending_.active && pending_.attempts == 0) send_sensor(now_us);
 }
@@ -188,7 +180,7 @@ void AdapterCore::send_part(int64_t now_us) {
   uint8_t wire[HIL_MAX_WIRE];
   size_t n = hil_encode_params(&cfg_.params, &cfg_.link, part_, wire, sizeof wire);
   if (n == 0) {
-    log(LogLine::Error, fmt("PARAMS part %u cannot be encoded (bad parameters)", part_));
+    log(LogLine::Error, textf("PARAMS part %u cannot be encoded (bad parameters)", part_));
     state_ = LinkState::WaitBoot;
     return;
   }
@@ -210,7 +202,7 @@ void AdapterCore::send_sensor(int64_t now_us) {
 void AdapterCore::give_up(Pending& p, const char* why) {
   if (!p.active) return;
   ++no_answer_;
-  log(LogLine::Warn, fmt("tick %lld: no COMMAND from the MCU (%s, %d SENSOR sent)",
+  log(LogLine::Warn, textf("tick %lld: no COMMAND from the MCU (%s, %d SENSOR sent)",
                          static_cast<long long>(p.tick), why, p.attempts));
   p.active = false;
 }
@@ -238,7 +230,7 @@ void AdapterCore::on_sensor_frame(const SensorFrame& frame, int64_t now_us) {
   if (state_ != LinkState::Running) {
     ++not_ready_;
     if (!not_ready_logged_) {
-      log(LogLine::Warn, fmt("tick %lld: link not up (%s): sensor ticks not sent until "
+      log(LogLine::Warn, textf("tick %lld: link not up (%s): sensor ticks not sent until "
                              "the MCU is configured",
                              static_cast<long long>(frame.tick), link_state_name(state_)));
       not_ready_logged_ = true;
@@ -291,7 +283,7 @@ void AdapterCore::flush_error_log(int64_t now_us, bool force) {
   }
   if (!force && now_us < error_log_due_us_) return;
   log(LogLine::Warn,
-      fmt("link %s: %u bad frame(s) dropped (crc %u, framing %u, version %u, type %u, "
+      textf("link %s: %u bad frame(s) dropped (crc %u, framing %u, version %u, type %u, "
           "length %u); decoder resynchronised",
           cfg_.port.c_str(), bad, s.crc_errors - logged_stats_.crc_errors,
           s.framing_errors - logged_stats_.framing_errors,
@@ -350,7 +342,7 @@ void AdapterCore::handle_frame(const hil_frame_t& f, int64_t now_us) {
       m.tick = e.tick;
       out_.errors.push_back(m);
       log(LogLine::Warn,
-          fmt("MCU error: %s (code %u, detail %u, tick %u)", hil_error_text(e.code), e.code,
+          textf("MCU error: %s (code %u, detail %u, tick %u)", hil_error_text(e.code), e.code,
               e.detail, static_cast<unsigned>(e.tick)));
       return;
     }
@@ -359,7 +351,7 @@ void AdapterCore::handle_frame(const hil_frame_t& f, int64_t now_us) {
   }
   // A PC -> MCU type, or values out of range.
   ++unexpected_;
-  log(LogLine::Warn, fmt("unexpected frame from the MCU: type 0x%02x, %u body bytes: ignored",
+  log(LogLine::Warn, textf("unexpected frame from the MCU: type 0x%02x, %u body bytes: ignored",
                          f.type, f.len));
 }
 
@@ -388,17 +380,17 @@ void AdapterCore::handle_boot(const ::hil_boot_t& b, int64_t now_us) {
   out_.boots.push_back(m);
 
   if (b.protocol_version != HIL_PROTOCOL_VERSION) {
-    log(LogLine::Warn, fmt("MCU speaks protocol version %u, this adapter %u",
+    log(LogLine::Warn, textf("MCU speaks protocol version %u, this adapter %u",
                            b.protocol_version, HIL_PROTOCOL_VERSION));
   }
   if (reset) {
     ++mcu_resets_;
     configured_ = false;
-    log(LogLine::Warn, fmt("MCU reset (cause: %s, uptime %u ms): reloading parameters",
+    log(LogLine::Warn, textf("MCU reset (cause: %s, uptime %u ms): reloading parameters",
                            m.reset_cause_text.c_str(), static_cast<unsigned>(b.uptime_ms)));
   } else if (first) {
     log(LogLine::Info,
-        fmt("MCU boot: firmware %u.%u.%u, protocol %u, board %s, reset cause %s, uptime %u ms",
+        textf("MCU boot: firmware %u.%u.%u, protocol %u, board %s, reset cause %s, uptime %u ms",
             b.fw_major, b.fw_minor, b.fw_patch, b.protocol_version,
             b.board == HIL_BOARD_ATMEGA162 ? "atmega162"
                                            : (b.board == HIL_BOARD_POSIX ? "posix" : "unknown"),
@@ -420,7 +412,7 @@ void AdapterCore::handle_boot(const ::hil_boot_t& b, int64_t now_us) {
       if (!reset && configured_ && (b.flags & HIL_FLAG_PARAMS_SET)) {
         // Reconnected to an MCU that kept running with our parameters.
         state_ = LinkState::Running;
-        log(LogLine::Info, fmt("link up again: MCU kept its parameters (uptime %u ms)",
+        log(LogLine::Info, textf("link up again: MCU kept its parameters (uptime %u ms)",
                                static_cast<unsigned>(b.uptime_ms)));
         return;
       }
@@ -437,10 +429,10 @@ void AdapterCore::handle_ack(const ::hil_ack_t& a, int64_t now_us) {
     std::string what = hil_error_text(a.code);
     if (a.code == HIL_E_PARAMS_INVALID) what += std::string(" (") + wf_error_name(a.detail) + ")";
     if (cfg_.lockstep)
-      log(LogLine::Error, fmt("MCU rejected PARAMS part %u: %s; the link stays down", a.part,
+      log(LogLine::Error, textf("MCU rejected PARAMS part %u: %s; the link stays down", a.part,
                               what.c_str()));
     else
-      log(LogLine::Error, fmt("MCU rejected PARAMS part %u: %s; retrying after %lld ms", a.part,
+      log(LogLine::Error, textf("MCU rejected PARAMS part %u: %s; retrying after %lld ms", a.part,
                               what.c_str(), static_cast<long long>(cfg_.hello_period_us / 1000)));
     state_ = LinkState::WaitBoot;
     hello_deadline_us_ = now_us + cfg_.hello_period_us;
@@ -475,7 +467,7 @@ void AdapterCore::handle_command(const ::hil_command_t& c, int64_t now_us) {
     // it then); otherwise the MCU lost our parameters without us seeing its
     // BOOT (corrupted on the line): reload.
     if (!configured_) return;
-    log(LogLine::Warn, fmt("tick %lld: MCU answers without our parameters (reset not seen?): "
+    log(LogLine::Warn, textf("tick %lld: MCU answers without our parameters (reset not seen?): "
                            "answer dropped, reloading",
                            static_cast<long long>(p->tick)));
     ++mcu_resets_;
@@ -543,7 +535,7 @@ void AdapterCore::handle_status(const ::hil_status_t& st, int64_t now_us) {
   out_.statuses.push_back(m);
   if (reset && state_ == LinkState::Running) {
     ++mcu_resets_;
-    log(LogLine::Warn, fmt("MCU reset seen in STATUS (uptime %u ms): reloading parameters",
+    log(LogLine::Warn, textf("MCU reset seen in STATUS (uptime %u ms): reloading parameters",
                            static_cast<unsigned>(st.uptime_ms)));
     start_loading(now_us);
   }
@@ -558,7 +550,7 @@ void AdapterCore::on_timer(int64_t now_us) {
     case LinkState::WaitBoot:
       if (now_us >= hello_deadline_us_) {
         if (!hello_logged_) {
-          log(LogLine::Info, fmt("waiting for BOOT from the MCU on %s (HELLO every %lld ms)",
+          log(LogLine::Info, textf("waiting for BOOT from the MCU on %s (HELLO every %lld ms)",
                                  cfg_.port.c_str(),
                                  static_cast<long long>(cfg_.hello_period_us / 1000)));
           hello_logged_ = true;
@@ -569,7 +561,7 @@ void AdapterCore::on_timer(int64_t now_us) {
     case LinkState::Loading:
       if (now_us >= part_deadline_us_) {
         if (part_attempts_ > cfg_.ack_retries) {
-          log(LogLine::Warn, fmt("no ACK for PARAMS part %u after %d tries: back to HELLO",
+          log(LogLine::Warn, textf("no ACK for PARAMS part %u after %d tries: back to HELLO",
                                  part_, part_attempts_));
           state_ = LinkState::WaitBoot;
           send_hello(now_us);

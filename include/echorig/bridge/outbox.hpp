@@ -15,6 +15,10 @@ struct LogLine {
   std::string text;  // one line, without the program name
 };
 
+// printf into a string: a node's log line or CSV row (at most 511 bytes;
+// longer text is cut).
+std::string textf(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+
 struct Outbox {
   std::vector<Datagram> datagrams;
   std::vector<LogLine> logs;
