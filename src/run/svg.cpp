@@ -39,19 +39,6 @@ std::string f(double v) {
   return buf;
 }
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
 
 // A "nice" tick step (1, 2, 2.5, 5 x 10^n) giving about `target` ticks.
 double nice_step(double span, int target) {
@@ -115,11 +102,11 @@ void write_header(std::ostream& os, const Frame& fr, const Summary& s) {
   os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << f(width) << "\" height=\""
      << f(height) << "\" viewBox=\"0 0 " << f(width) << ' ' << f(height)
      << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  os << "<title>" << esc(s.scenario) << " [" << esc(s.controller) << "]</title>\n";
+  os << "<title>" << xml_escape(s.scenario) << " [" << xml_escape(s.controller) << "]</title>\n";
   os << "<rect x=\"0\" y=\"0\" width=\"" << f(width) << "\" height=\"" << f(height)
      << "\" fill=\"white\"/>\n";
   os << "<text x=\"" << f(fr.left) << "\" y=\"24\" font-size=\"15\" font-weight=\"bold\">"
-     << esc(s.scenario) << " - controller " << esc(s.controller) << " - "
+     << xml_escape(s.scenario) << " - controller " << xml_escape(s.controller) << " - "
      << (s.success ? "success" : "FAILED") << "</text>\n";
 
 }
@@ -315,6 +302,20 @@ void write_legend(std::ostream& os, const Frame& fr, const Scenario& sc, const S
 }
 
 }  // namespace
+
+std::string xml_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
 
 void write_trajectory_svg(std::ostream& os, const Scenario& sc,
                           const std::map<int64_t, TickRow>& rows, const Summary& s) {

@@ -8,24 +8,13 @@
 #include <ostream>
 #include <sstream>
 
+#include "echorig/report/report.hpp"
 #include "echorig/sweep/stats.hpp"
 
 namespace echorig::sweep {
 namespace {
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
+std::string esc(const std::string& s) { return report::xml_escape(s); }
 
 std::string fx(double v, int prec = 3) {
   char buf[48];

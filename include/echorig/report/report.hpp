@@ -190,6 +190,9 @@ void write_trajectory_svg(std::ostream& os, const Scenario& scenario,
                           const std::map<int64_t, TickRow>& rows,
                           const Summary& s);
 
+// `s` fit for XML/HTML text and attribute values (< > & " escaped).
+std::string xml_escape(const std::string& s);
+
 // The one-screen human-readable summary printed at the end of a run.
 std::string format_summary(const Summary& s);
 
