@@ -47,7 +47,8 @@ const char* const kFooter =
     "(`echorig run` reproduces it) and failures/<case>.svg.\n"
     "Scale-out: parallel echorig sweep SPEC --shard {}/8 --out out/s{} ::: 1 2 3 4 5 6 7 8\n"
     "then: echorig sweep merge out/s* --out out/all   (Slurm: scripts/slurm/sweep.sbatch)\n"
-    "Exit status: 0 done, 1 a case or an output failed, 2 bad input, 130 interrupted\n"
+    "Exit status: 0 done (failing runs are results, not errors), 1 a case could not\n"
+    "be run or an output not written, 2 bad input, 130 interrupted\n"
     "(the partial results are written and merge accepts them).\n";
 
 // This executable, for `echorig run` children (--controller firmware).

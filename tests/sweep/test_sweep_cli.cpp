@@ -178,6 +178,23 @@ TEST(SweepCli, InterruptLeavesAPartialResultThatMergeAccepts) {
   sh("rm -rf '" + d + "'");
 }
 
+// Runs that fail are the sweep's results: exit 0, as --help says (1 is for
+// a case that could not be run or an output that could not be written).
+TEST(SweepCli, FailingRunsAreResultsNotErrors) {
+  const std::string d = tmpdir("failing");
+  {
+    std::ofstream f(d + "/short.yaml");
+    f << "name: short\nseeds: [1, 2]\nset:\n  sim.duration: 1\n";
+  }
+  ASSERT_EQ(sh(kBin + " sweep " + d + "/short.yaml --out " + d + "/o --quiet"), 0);
+  const Table t = read_csv(d + "/o/results.csv");
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(sh(kBin + " sweep --help > " + d + "/help"), 0);
+  EXPECT_NE(slurp(d + "/help").find("failing runs are results"), std::string::npos)
+      << slurp(d + "/help");
+  sh("rm -rf '" + d + "'");
+}
+
 TEST(SweepCli, BadInputExits2WithFileKeyAndLine) {
   const std::string d = tmpdir("bad");
   {
