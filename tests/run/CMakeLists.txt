@@ -73,3 +73,27 @@ if(TARGET test_run_integration AND TARGET echorig-hil AND TARGET echorig-avr
     add_dependencies(test_run_firmware echorig_fw_avr)
   endif()
 endif()
+
+# Every flag of every program's --help is in its README (docs true to the code).
+set(_flag_docs
+  "$<TARGET_FILE:echorig> run" "README.md,src/run/README.md"
+  "$<TARGET_FILE:echorig> sweep" "README.md,scenarios/sweeps/README.md")
+foreach(_p IN ITEMS echorig-sim echorig-controller echorig-view)
+  if(TARGET ${_p})
+    list(APPEND _flag_docs "$<TARGET_FILE:${_p}>" "README.md,docs/controllers.md")
+  endif()
+endforeach()
+if(TARGET echorig-hil)
+  list(APPEND _flag_docs "$<TARGET_FILE:echorig-hil>" "hil/README.md")
+endif()
+if(TARGET echorig-fw-host)
+  list(APPEND _flag_docs "$<TARGET_FILE:echorig-fw-host>" "hil/README.md,hil/firmware/README.md")
+endif()
+foreach(_p IN ITEMS echorig-avr echorig-cosim)
+  if(TARGET ${_p})
+    list(APPEND _flag_docs "$<TARGET_FILE:${_p}>" "hil/avr/README.md")
+  endif()
+endforeach()
+add_test(NAME docs.flags_documented
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/flags_documented.sh ${ECHORIG_SOURCE_DIR} ${_flag_docs})
+set_tests_properties(docs.flags_documented PROPERTIES LABELS unit TIMEOUT 60)
