@@ -214,6 +214,9 @@ struct ControllerConfig {
                                     // turns on the spot at turn_v2; 0: off (paper: the arc)
   double back_off = 0.10;           // m: a turn on the spot with U1/U2 closer than this
                                     // backs straight off instead; 0: off (the turn)
+  double side_spin = 0.10;          // m: a turn away from the obstacle (Steps 2, 4) once
+                                    // the other side's front side sonar was closer than
+                                    // this: on the spot for the rest of it; 0: off (the arc)
 };
 
 // ---------------------------------------------------------------- sim

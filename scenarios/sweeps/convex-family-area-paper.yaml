@@ -26,6 +26,7 @@ set:
   controller.leave_spin: false
   controller.align_spin: 0
   controller.back_off: 0
+  controller.side_spin: 0
 families:
   - name: open
     generate:

@@ -180,6 +180,7 @@ void set_beyond_paper(const Scenario& sc, wf_params_t& p) {
   p.leave_spin = c.leave_spin ? 1u : 0u;
   p.align_spin_mm = fixed<uint16_t>(c.align_spin, 1000.0);
   p.back_mm = fixed<uint16_t>(c.back_off, 1000.0);
+  p.side_spin_mm = fixed<uint16_t>(c.side_spin, 1000.0);
 }
 
 }  // namespace

@@ -444,7 +444,8 @@ static const wf_params_t wf_defaults WF_FLASH = {
     WF_DEFAULT_SIDE_GUARD_MM, /* side_guard_mm */
     WF_DEFAULT_LEAVE_SPIN, /* leave_spin */
     WF_DEFAULT_ALIGN_SPIN_MM, /* align_spin_mm */
-    WF_DEFAULT_BACK_MM /* back_mm */
+    WF_DEFAULT_BACK_MM, /* back_mm */
+    WF_DEFAULT_SIDE_SPIN_MM /* side_spin_mm */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -519,6 +520,7 @@ static const uint8_t wf_checks_b[] WF_FLASH = {
     WF_CK(side_guard_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(align_spin_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(back_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
+    WF_CK(side_spin_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(blind_v2_mrad_s, WF_CK_U16, WF_LO_0, 10000, WF_EPARAM_SPEED),
     WF_CK(goal, WF_CK_U8, WF_LO_0, WF_POINT_GOAL ? WF_GOAL_LINE : WF_GOAL_AREA, WF_EPARAM_GOAL),
     WF_SPEED_CK(turn_v2_mrad_s, WF_LO_1)};
@@ -853,6 +855,8 @@ static int wf_side_close(const wf_state_t *s, const wf_params_t *p, const wf_inp
 #define WF_G_BLIND_HOLD 0x10u /* Step 3: the front guard fired while both
                                  side sonars were silent */
 #define WF_G_SPIN WF_HIT_SPIN /* Step 2: the hit was within align_spin_mm */
+#define WF_G_TURN_SPIN 0x40u  /* Steps 2/4's turn: the other side's front side
+                                 sonar heard a face within side_spin_mm */
 
 static void wf_enter(wf_state_t *s, uint8_t step) {
   s->step = step;
@@ -866,7 +870,8 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
   s->guard_left_ddeg = 0;
   s->loop_ddeg = 0;
   s->flags = (uint8_t)(s->flags & ~(WF_F_E_PREV | WF_F_DRIVE));
-  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD | WF_G_SPIN));
+  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD | WF_G_SPIN |
+                                         WF_G_TURN_SPIN));
 }
 
 /* The smallest echo whose range (floor((10 echo + c/2) / c)) is >= mm:
@@ -890,6 +895,7 @@ static void wf_derive(wf_state_t *s, const wf_params_t *p) {
   s->echo_guard_us = p->front_guard_mm ? wf_echo_for(p->front_guard_mm, c) : 0u;
   s->echo_side_us = p->side_guard_mm ? wf_echo_for(p->side_guard_mm, c) : 0u;
   s->echo_spin_us = p->align_spin_mm ? wf_echo_for(p->align_spin_mm, c) : 0u;
+  s->echo_turn_us = p->side_spin_mm ? wf_echo_for(p->side_spin_mm, c) : 0u;
   s->mm_recip = c >= 11u ? (uint16_t)wf_udiv(655360UL, c) : 0u; /* < 2^16 */
   s->leave_az_ddeg =
       wf_angle_add(p->target_az_ddeg, p->wall_side == WF_SIDE_RIGHT ? 900 : -900);
@@ -1247,12 +1253,20 @@ static void wf_spin(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
 }
 
 /* Step 2's turn (Table 1: v1 = step2_v1, v2 = step2_v2 away from the
- * obstacle), or, with an edge close ahead (front guard) or after a hit
- * within align_spin_mm, the same turn on the spot at turn_v2. */
+ * obstacle), or, with an edge close ahead (front guard), after a hit
+ * within align_spin_mm, or once the other side's front side sonar has
+ * heard a face within side_spin_mm in this turn, the same turn on the spot
+ * at turn_v2: the arc turns toward that side and its forward motion
+ * carries the body's front corner into what is there (a concave corner of
+ * a room, a second obstacle beside the first); on the spot the corners
+ * stay within their 0.1 m circle about the axle. */
 static void wf_turn_away(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                          int32_t v1, uint8_t step, wf_output_t *out) {
+  if (in->echo_us[WF_U3 + (uint8_t)(p->wall_side ^ 1u)] < s->echo_turn_us)
+    s->flags2 |= WF_G_TURN_SPIN; /* echo_turn_us 0 (off): never below */
   if ((p->front_guard_mm && wf_front_close(s, in)) ||
-      ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg))
+      ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg) ||
+      (s->flags2 & WF_G_TURN_SPIN))
     wf_spin(s, p, in, step, out);
   else
     wf_drive(s, p, v1, wf_turn_sign(p) * (int32_t)p->step2_v2_mrad_s, step, out);

@@ -521,6 +521,12 @@ void add_scan_follow_leave_rows(Table<ControllerConfig>& t) {
         "after a near hit) with U1 or U2 closer than this drives straight back at step2_v1 "
         "instead: the body's front corners sweep forward in the turn, and the way the robot "
         "came is clear; 0: off (the turn)");
+  t.add("side_spin", &C::side_spin, number("m", closed(0.0, 4.0)),
+        "a turn away from the obstacle (Step 2's, Step 4's toward the target) once the front "
+        "side sonar on the other side (U4; U3 with wall_side left) has been closer than this: "
+        "on the spot at turn_v2 for the rest of that turn, since the arc's forward motion "
+        "carries the body into the face it turns toward (a room corner, a second obstacle); "
+        "0: off (the arc at step2_v1 / step2_v2)");
 }
 
 // The rows in the order docs/scenario-keys.md lists them.

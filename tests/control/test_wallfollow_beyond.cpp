@@ -428,6 +428,41 @@ TEST_F(Beyond, ATurnOnTheSpotBacksOffWithinBackMm) {
   }
 }
 
+// Step 2's turn away from the obstacle (on the right: a left turn) with the
+// front side sonar on the other side (U4) closer than side_spin_mm: on the
+// spot from then on for the rest of the turn, U4 silent again or not (the
+// arc's forward motion would carry the body into the face on the left);
+// before it, and with side_spin_mm 0 throughout, Step 2's arc. A face on
+// the wall side (U3) at the same range changes nothing.
+TEST_F(Beyond, AFaceCloseOnTheOtherSideMakesTheTurnOneOnTheSpot) {
+  for (uint16_t spin : {uint16_t{WF_DEFAULT_SIDE_SPIN_MM}, uint16_t{0}}) {
+    p.side_spin_mm = spin;
+    init();
+    ASSERT_EQ(step(input(0, cm(20), cm(20))).step, WF_STEP_ALIGN);
+    wf_input_t in = input(3590, kNo, kNo, cm(8));
+    wf_output_t o = step(in);  // the wall side: the arc
+    EXPECT_EQ(o.v1_mrad_s, p.step2_v1_mrad_s) << spin;
+    EXPECT_EQ(o.v2_mrad_s, p.step2_v2_mrad_s) << spin;
+    in = input(3580);
+    in.echo_us[WF_U4] = cm(8);
+    for (int k = 0; k < 3; ++k) {  // U4 at 8 cm, then silent
+      o = step(in);
+      ASSERT_EQ(o.step, WF_STEP_ALIGN);
+      EXPECT_EQ(o.v1_mrad_s, spin ? 0 : p.step2_v1_mrad_s) << spin << " tick " << k;
+      EXPECT_EQ(o.v2_mrad_s, spin ? p.turn_v2_mrad_s : p.step2_v2_mrad_s) << spin;
+      in = input(static_cast<uint16_t>(3570 - 10 * k));
+    }
+  }
+  // mirrored: the obstacle on the left, U3 the other side's
+  p.wall_side = WF_SIDE_LEFT;
+  p.side_spin_mm = WF_DEFAULT_SIDE_SPIN_MM;
+  init();
+  ASSERT_EQ(step(input(0, cm(20), cm(20))).step, WF_STEP_ALIGN);
+  const wf_output_t o = step(input(10, kNo, kNo, cm(8)));
+  EXPECT_EQ(o.v1_mrad_s, 0);
+  EXPECT_EQ(o.v2_mrad_s, -p.turn_v2_mrad_s);
+}
+
 // The line goal: the area goal's target heading (north), the pose from the
 // encoders; Step 3 ends where the line from H north is crossed again
 // farther on, not at the paper's leave heading.

@@ -49,6 +49,7 @@ void paper_mode(wf_params_t& p) {
   p.leave_spin = 0;
   p.align_spin_mm = 0;
   p.back_mm = 0;
+  p.side_spin_mm = 0;
   p.goal = WF_GOAL_AREA;
 }
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");

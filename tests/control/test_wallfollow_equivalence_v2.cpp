@@ -30,7 +30,7 @@ static_assert(sizeof(wf_state_t) == 100, "wf_state_t has no padding to compare")
 // that they hold).
 constexpr size_t kRefState = offsetof(wf_state_t, slope_q16);
 static_assert(kRefState + sizeof(wf_state_t::slope_q16) + sizeof(wf_state_t::memo_w) +
-                      sizeof(wf_state_t::memo_pulse) + sizeof(wf_state_t::spare2) +
+                      sizeof(wf_state_t::memo_pulse) + sizeof(wf_state_t::echo_turn_us) +
                       sizeof(wf_state_t::arc_num) ==
                   sizeof(wf_state_t),
               "slopes, memo and numerator last");
@@ -127,6 +127,7 @@ wf_params_t random_params(Rng& g) {
   p.leave_spin = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
   p.align_spin_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   p.back_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
+  p.side_spin_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   return p;
 }
 
@@ -188,7 +189,8 @@ wf_state_t random_state(Rng& g, const wf_params_t& p) {
   s.hit_x_mm = static_cast<int16_t>(pick(g, -WF_POINT_MAX_MM, WF_POINT_MAX_MM));
   s.hit_y_mm = static_cast<int16_t>(pick(g, -WF_POINT_MAX_MM, WF_POINT_MAX_MM));
   s.hit_d2 = static_cast<uint32_t>(pick(g, 0, 2048LL * 1024 * 1024));
-  s.flags2 = static_cast<uint8_t>(uni(g, 0, 7) | (uni(g, 0, 3) == 0 ? 0x20 : 0));  // Step 2's spin
+  s.flags2 = static_cast<uint8_t>(uni(g, 0, 7) | (uni(g, 0, 3) == 0 ? 0x20 : 0) |
+                                  (uni(g, 0, 3) == 0 ? 0x40 : 0));  // Step 2, 4 spins
   s.hits = static_cast<uint8_t>(pick(g, 0, 255));
   s.guard_left_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 65535) : 0);
   s.loop_ddeg = static_cast<int16_t>(uni(g, 0, 1) ? pick(g, -4000, 4000) : pick(g, -32768, 32767));

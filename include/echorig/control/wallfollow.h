@@ -174,6 +174,16 @@ typedef struct {
                                  instead (the body's front corners sweep
                                  forward in the turn; the way the robot came
                                  is clear); 0..4000, 0 = off (the turn) */
+  uint16_t side_spin_mm;      /* a turn away from the obstacle (Step 2's,
+                                 Step 4's toward the target) once the front
+                                 side sonar on the other side (U4; U3 with
+                                 the obstacle on the left) has been closer
+                                 than this: on the spot at turn_v2 for the
+                                 rest of that turn (the arc's forward
+                                 motion carries the body into the face it
+                                 turns toward: a concave corner, a second
+                                 obstacle or a room wall beside);
+                                 0..4000, 0 = off (the arc) */
 } wf_params_t;
 
 /* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
@@ -298,6 +308,7 @@ typedef struct {
 #define WF_DEFAULT_LEAVE_SPIN 0u
 #define WF_DEFAULT_ALIGN_SPIN_MM 150u
 #define WF_DEFAULT_BACK_MM 100u
+#define WF_DEFAULT_SIDE_SPIN_MM 100u
 
 /* The core's memory between ticks. Opaque in spirit: only wf_* touch it.
  * Fixed size (no padding, host and AVR), no pointers. The first block is
@@ -353,7 +364,8 @@ typedef struct {
    * (wf_init clears them) */
   int16_t memo_w[2];
   uint16_t memo_pulse[2];
-  uint8_t spare2[2];         /* keeps the struct free of padding */
+  uint16_t echo_turn_us;     /* wf_init: echo < this <=> range < side_spin_mm
+                                (0 off); it keeps the struct free of padding */
   uint32_t arc_num;          /* wf_init: (step3_v1 r) >> 4, Step 3's blind
                                 arc's numerator (16 um units) */
 } wf_state_t;

@@ -327,6 +327,7 @@ void wf_params_default(wf_params_t *p) {
   p->leave_spin = WF_DEFAULT_LEAVE_SPIN;
   p->align_spin_mm = WF_DEFAULT_ALIGN_SPIN_MM;
   p->back_mm = WF_DEFAULT_BACK_MM;
+  p->side_spin_mm = WF_DEFAULT_SIDE_SPIN_MM; /* (later behaviour) */
 }
 
 /* ------------------------------------------------------------ checks */
@@ -346,7 +347,7 @@ static int wf_speed_ok(int16_t v, int16_t lo) { return v >= lo && v <= 10000; }
 static int wf_extra_check(const wf_params_t *p) {
   if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u ||
       p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u /* (later behaviour) */ ||
-      p->align_spin_mm > 4000u || p->back_mm > 4000u /* (later behaviour) */)
+      p->align_spin_mm > 4000u || p->back_mm > 4000u || p->side_spin_mm > 4000u /* (later) */)
     return WF_EPARAM_DISTANCE;
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
   if (p->goal != WF_GOAL_AREA && (p->goal != WF_GOAL_POINT || !WF_POINT_GOAL))
@@ -563,6 +564,7 @@ static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
 #define WF_G_SCAN_R 0x08u   /* (later behaviour) the scan swings right */
 #define WF_G_BLIND_HOLD 0x10u /* (later behaviour) guard heard in a blind turn */
 #define WF_G_SPIN 0x20u       /* (later behaviour) Step 2 after a hit within align_spin */
+#define WF_G_TURN_SPIN 0x40u  /* (later behaviour) Steps 2/4's turn: side_spin heard */
 
 static void wf_enter(wf_state_t *s, uint8_t step) {
   s->step = step;
@@ -576,7 +578,8 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
   s->guard_left_ddeg = 0; /* (later behaviour) */
   s->loop_ddeg = 0;
   s->flags = (uint8_t)(s->flags & ~(WF_F_E_PREV | WF_F_DRIVE));
-  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD | WF_G_SPIN));
+  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD | WF_G_SPIN |
+                                       WF_G_TURN_SPIN));
 }
 
 /* The smallest echo whose range (floor((10 echo + c/2) / c)) is >= mm:
@@ -851,12 +854,19 @@ static void wf_spin(const wf_state_t *s, const wf_params_t *p, const wf_input_t 
 /* Step 2's turn (Table 1: v1 = step2_v1, v2 = step2_v2 away from the
  * obstacle), or, with an edge close ahead (front guard), the same turn on the
  * spot at turn_v2. */
-static void wf_turn_away(const wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
+static void wf_turn_away(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                          int32_t v1, uint8_t step, wf_output_t *out) {
+  /* (later behaviour) the other side's front side sonar (U4 with the
+   * obstacle on the right, U3 on the left) once closer than side_spin in
+   * this turn: on the spot for the rest of it */
+  uint16_t other = in->echo_us[p->wall_side == WF_SIDE_RIGHT ? WF_U4 : WF_U3];
+  if (p->side_spin_mm && other < wf_echo_for(p->side_spin_mm, p->echo_us_per_cm))
+    s->flags2 |= WF_G_TURN_SPIN;
   /* (later behaviour) after a hit within align_spin: on the spot for the
    * first guard_turn of the turn too */
   if ((p->front_guard_mm && wf_front_close(s, in)) ||
-      ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg))
+      ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg) ||
+      (s->flags2 & WF_G_TURN_SPIN))
     wf_spin(s, p, in, step, out);
   else
     wf_drive(s, p, v1, wf_turn_sign(p) * (int32_t)p->step2_v2_mrad_s, step, out);

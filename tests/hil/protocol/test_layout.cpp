@@ -250,6 +250,7 @@ Le ext_oracle(wf_params_t* p) {
   w.put(&p->leave_spin);
   w.put(&p->align_spin_mm);
   w.put(&p->back_mm);
+  w.put(&p->side_spin_mm);
   return w;
 }
 
