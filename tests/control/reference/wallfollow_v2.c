@@ -16,6 +16,7 @@
 #define WF_F_E_PREV 0x02u   /* e_prev_mm holds e_{k-1} of a valid echo */
 #define WF_F_DRIVE 0x04u    /* Step 4: the 90-degree turn is done, driving on */
 #define WF_F_BADPARAM 0x08u /* wf_init saw bad params: stay stopped */
+#define WF_F_TURN_SPIN 0x40u /* (later behaviour) Steps 2/4's turn: side_spin heard */
 
 #define WF_NONE16 0xFFFFu
 
@@ -564,7 +565,6 @@ static int wf_obstacle_ahead(const wf_state_t *s, const wf_input_t *in) {
 #define WF_G_SCAN_R 0x08u   /* (later behaviour) the scan swings right */
 #define WF_G_BLIND_HOLD 0x10u /* (later behaviour) guard heard in a blind turn */
 #define WF_G_SPIN 0x20u       /* (later behaviour) Step 2 after a hit within align_spin */
-#define WF_G_TURN_SPIN 0x40u  /* (later behaviour) Steps 2/4's turn: side_spin heard */
 
 static void wf_enter(wf_state_t *s, uint8_t step) {
   s->step = step;
@@ -578,8 +578,7 @@ static void wf_enter(wf_state_t *s, uint8_t step) {
   s->guard_left_ddeg = 0; /* (later behaviour) */
   s->loop_ddeg = 0;
   s->flags = (uint8_t)(s->flags & ~(WF_F_E_PREV | WF_F_DRIVE));
-  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD | WF_G_SPIN |
-                                       WF_G_TURN_SPIN));
+  s->flags2 = (uint8_t)(s->flags2 & ~(WF_G_SIDE | WF_G_SIDE_POS | WF_G_BLIND_HOLD | WF_G_SPIN));
 }
 
 /* The smallest echo whose range (floor((10 echo + c/2) / c)) is >= mm:
@@ -860,13 +859,17 @@ static void wf_turn_away(wf_state_t *s, const wf_params_t *p, const wf_input_t *
    * obstacle on the right, U3 on the left) once closer than side_spin in
    * this turn: on the spot for the rest of it */
   uint16_t other = in->echo_us[p->wall_side == WF_SIDE_RIGHT ? WF_U4 : WF_U3];
-  if (p->side_spin_mm && other < wf_echo_for(p->side_spin_mm, p->echo_us_per_cm))
-    s->flags2 |= WF_G_TURN_SPIN;
+  int beside = 0;
+  if (p->side_spin_mm) {
+    if (s->ticks_in_step <= 1u) s->flags &= (uint8_t)~WF_F_TURN_SPIN; /* a new turn */
+    if (other < wf_echo_for(p->side_spin_mm, p->echo_us_per_cm)) s->flags |= WF_F_TURN_SPIN;
+    beside = (s->flags & WF_F_TURN_SPIN) != 0;
+  }
   /* (later behaviour) after a hit within align_spin: on the spot for the
    * first guard_turn of the turn too */
   if ((p->front_guard_mm && wf_front_close(s, in)) ||
       ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg) ||
-      (s->flags2 & WF_G_TURN_SPIN))
+      beside)
     wf_spin(s, p, in, step, out);
   else
     wf_drive(s, p, v1, wf_turn_sign(p) * (int32_t)p->step2_v2_mrad_s, step, out);
