@@ -19,6 +19,8 @@
                                wf_step_update owes its dead reckoning */
 #define WF_F_HIT_H 0x20u    /* pose goals: a hit this tick, wf_step_update
                                records H from the pose through this tick */
+#define WF_F_TURN_SPIN 0x40u /* Steps 2/4's turn: the other side's front side
+                                sonar heard a face within side_spin_mm */
 
 #define WF_NONE16 0xFFFFu
 #define WF_HIT_SPIN 0x20u /* = WF_G_SPIN (flags2), from wf_obstacle_ahead */
@@ -448,7 +450,8 @@ static const wf_params_t wf_defaults WF_FLASH = {
     WF_DEFAULT_SIDE_GUARD_MM, /* side_guard_mm */
     WF_DEFAULT_LEAVE_SPIN, /* leave_spin */
     WF_DEFAULT_ALIGN_SPIN_MM, /* align_spin_mm */
-    WF_DEFAULT_BACK_MM /* back_mm */
+    WF_DEFAULT_BACK_MM, /* back_mm */
+    WF_DEFAULT_SIDE_SPIN_MM /* side_spin_mm */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -523,6 +526,7 @@ static const uint8_t wf_checks_b[] WF_FLASH = {
     WF_CK(side_guard_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(align_spin_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(back_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
+    WF_CK(side_spin_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(blind_v2_mrad_s, WF_CK_U16, WF_LO_0, 10000, WF_EPARAM_SPEED),
     WF_CK(goal, WF_CK_U8, WF_LO_0, WF_POINT_GOAL ? WF_GOAL_LINE : WF_GOAL_AREA, WF_EPARAM_GOAL),
     WF_SPEED_CK(turn_v2_mrad_s, WF_LO_1)};
@@ -1240,13 +1244,37 @@ static void wf_spin(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
   wf_drive(s, p, v1, v2, (uint8_t)(step | WF_CENTRE), out);
 }
 
+/* Steps 2 and 4's turn: nonzero once the front side sonar on the other
+ * side (U4; U3 with the obstacle on the left) has been closer than
+ * side_spin_mm in this turn (a latch in flags: that face leaves the beam
+ * past its specular limit while the turn still heads for it). */
+static uint8_t wf_turn_spin(wf_state_t *s, const wf_params_t *p, const wf_input_t *in) {
+  uint16_t other = in->echo_us[WF_U3 + (uint8_t)(p->wall_side ^ 1u)];
+  if (!p->side_spin_mm) return 0; /* the bit untouched: the paper's core */
+  /* a turn's first tick (Step 2's, Step 4's: both begin in wf_enter)
+   * forgets the last turn's */
+  if (s->ticks_in_step <= 1u) s->flags = (uint8_t)(s->flags & ~WF_F_TURN_SPIN);
+  /* range < side_spin_mm <=> 10 echo + c/2 < side_spin_mm c (no state for a
+   * derived threshold: the RAM is short, and only a turn's ticks ask) */
+  if (other != WF_NO_ECHO && wf_mul16(other, 10u) + (p->echo_us_per_cm >> 1) <
+                                 wf_mul16(p->side_spin_mm, p->echo_us_per_cm))
+    s->flags |= WF_F_TURN_SPIN;
+  return s->flags & WF_F_TURN_SPIN;
+}
+
 /* Step 2's turn (Table 1: v1 = step2_v1, v2 = step2_v2 away from the
- * obstacle), or, with an edge close ahead (front guard) or after a hit
- * within align_spin_mm, the same turn on the spot at turn_v2. */
+ * obstacle), or, with an edge close ahead (front guard), after a hit
+ * within align_spin_mm, or once the other side's front side sonar has
+ * heard a face within side_spin_mm in this turn, the same turn on the spot
+ * at turn_v2: the arc turns toward that side and its forward motion
+ * carries the body's front corner into what is there (a concave corner of
+ * a room, a second obstacle beside the first); on the spot the corners
+ * stay within their 0.1 m circle about the axle. */
 static void wf_turn_away(wf_state_t *s, const wf_params_t *p, const wf_input_t *in,
                          int32_t v1, uint8_t step, wf_output_t *out) {
+  uint8_t beside = wf_turn_spin(s, p, in); /* every tick: its latch */
   if ((p->front_guard_mm && wf_front_close(s, in)) ||
-      ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg))
+      ((s->flags2 & WF_G_SPIN) && s->turned_ddeg < p->guard_turn_ddeg) || beside)
     wf_spin(s, p, in, step, out);
   else
     wf_drive(s, p, v1, wf_turn_sign(p) * (int32_t)p->step2_v2_mrad_s, step, out);

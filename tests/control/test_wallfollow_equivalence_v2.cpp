@@ -133,6 +133,7 @@ wf_params_t random_params(Rng& g) {
   p.leave_spin = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
   p.align_spin_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   p.back_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
+  p.side_spin_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   return p;
 }
 
@@ -182,7 +183,8 @@ wf_state_t random_state(Rng& g, const wf_params_t& p) {
   wf_init(&s, &p);
   if (uni(g, 0, 3) == 0) return s;
   s.step = static_cast<uint8_t>(uni(g, 0, 7) == 0 ? uni(g, 0, 255) : uni(g, 1, 4));
-  s.flags = static_cast<uint8_t>(uni(g, 0, 15) == 0 ? uni(g, 0, 255) : uni(g, 0, 7));
+  s.flags = static_cast<uint8_t>((uni(g, 0, 15) == 0 ? uni(g, 0, 255) : uni(g, 0, 7)) |
+                                 (uni(g, 0, 3) == 0 ? 0x40 : 0));  // Steps 2/4's spin
   s.prev_side_mm = static_cast<uint16_t>(uni(g, 0, 3) == 0 ? 0xFFFF : pick(g, 0, 5000));
   s.side_min_mm = static_cast<uint16_t>(uni(g, 0, 3) == 0 ? 0xFFFF : pick(g, 0, 5000));
   s.rise_count = static_cast<uint8_t>(pick(g, 0, 255));
