@@ -266,10 +266,15 @@ std::string read_file_bounded(const std::string& path) {
   if (::stat(path.c_str(), &st) != 0)
     throw ScenarioError(path, "", std::string("cannot open the file: ") + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw ScenarioError(path, "", "is a directory, not a scenario file");
+  // Opening a FIFO waits for a writer (for ever, if none comes), and a
+  // device such as /dev/zero never ends: only regular files are read.
+  if (!S_ISREG(st.st_mode))
+    throw ScenarioError(path, "", "not a regular file (a FIFO, a socket or a device), not a "
+                                  "scenario file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, "", "cannot open the file for reading");
-  // Read at most the limit (+1 to notice more): a device such as /dev/zero,
-  // or a huge file by mistake, must not exhaust memory or hang.
+  // Read at most the limit (+1 to notice more): a huge file by mistake, or
+  // one that grows while it is read, must not exhaust memory.
   std::string text;
   char buf[65536];
   while (text.size() <= ScenarioLimits::kMaxFileBytes &&

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <dirent.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
@@ -634,8 +635,12 @@ TEST(ScenarioFile, EmptyDirectoryHugeAndMissingFilesAreErrors) {
   expect_file_error(dir + "/big.yaml", "file too large");
   if (FILE* z = std::fopen("/dev/zero", "rb")) {  // a device without end
     std::fclose(z);
-    expect_file_error("/dev/zero", "file too large");
+    expect_file_error("/dev/zero", "not a regular file");
   }
+  // A FIFO without a writer: refused at once, not waited on for ever (the
+  // loader would block in open()).
+  ASSERT_EQ(::mkfifo((dir + "/pipe.yaml").c_str(), 0600), 0);
+  expect_file_error(dir + "/pipe.yaml", "not a regular file");
   // A file with only comments is deliberate: the built-in default, named
   // after the file.
   std::ofstream(dir + "/comments.yaml") << "# defaults only\n";
