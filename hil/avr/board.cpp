@@ -2,6 +2,7 @@
 #include "board.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <gelf.h>
 #include <libelf.h>
 #include <unistd.h>
@@ -223,6 +224,10 @@ std::string check_elf(const std::string& path, Elf* elf, ElfInfo& info) {
 
 std::string check_firmware(const std::string& path, ElfInfo* out) {
   ElfInfo info;
+  // A FIFO would block open() until a writer comes (for ever if none does).
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    return path + ": not a regular file (expected an avr-gcc -mmcu=atmega162 .elf)";
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return path + ": cannot open: " + std::strerror(errno);
   unsigned char ident[EI_NIDENT] = {};

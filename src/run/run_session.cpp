@@ -690,6 +690,11 @@ int run_experiment(const RunOptions& options) {
     std::cerr << bad_input_text("--firmware: " + opt.firmware + ": no such file");
     return 2;
   }
+  struct stat fw {};
+  if (!opt.firmware.empty() && (::stat(opt.firmware.c_str(), &fw) != 0 || !S_ISREG(fw.st_mode))) {
+    std::cerr << bad_input_text("--firmware: " + opt.firmware + ": not a regular file");
+    return 2;
+  }
   echorig::Scenario sc;
   if (const int rc = load_scenario(opt, sc)) return rc;
   if (opt.out_dir.empty()) {

@@ -227,6 +227,17 @@ TEST(AvrFirmwareCheck, RefusesOtherMcusAndNonFirmware) {
   EXPECT_NE(e.find("not an ELF"), std::string::npos) << e;
   e = echorig::avr::check_firmware("/proc/self/exe", nullptr);  // a host ELF
   EXPECT_FALSE(e.empty());
+  // A FIFO (no writer: open() would wait for ever) and a directory.
+  char dtmpl[] = "/tmp/echorig-avr-test-XXXXXX";
+  ASSERT_NE(mkdtemp(dtmpl), nullptr);
+  const std::string fifo = std::string(dtmpl) + "/fw.elf";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  e = echorig::avr::check_firmware(fifo, nullptr);
+  EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
+  unlink(fifo.c_str());
+  e = echorig::avr::check_firmware(dtmpl, nullptr);
+  EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
+  rmdir(dtmpl);
 }
 
 TEST(AvrCli, RefusesOtherMcuWithExit2) {
