@@ -140,7 +140,11 @@ void require_scalar(const Ctx& c, const YAML::Node& n, const std::string& what) 
   if (!n.IsScalar()) c.fail(n, "expected " + what + ", got " + type_name(n));
 }
 
-bool is_quoted(const YAML::Node& n) { return n.Tag() == "!"; }
+// A quoted scalar ("0.4") or one tagged a string (!!str 0.4): text, not a
+// number or a boolean.
+bool is_quoted(const YAML::Node& n) {
+  return n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str";
+}
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),

@@ -353,6 +353,9 @@ TEST(ScenarioErrors, WrongType) {
   expect_error("obstacles: [{type: circle, center: [0, 0], radius: [1, 2]}]\n",
                "obstacles[0].radius", "expected a number, got a list");
   expect_error("target: {radius: \"0.4\"}\n", "target.radius", "got the string");
+  expect_error("target: {radius: !!str 0.4}\n", "target.radius", "got the string");
+  expect_error("sim: {seed: !!str 7}\n", "sim.seed", "non-negative integer");
+  expect_error("sim: {stop_at_target: !!str true}\n", "sim.stop_at_target", "expected true or false");
   expect_error("start: 5\n", "start", "expected a map");
   expect_error("robot: {encoder_ticks_per_rev: 32.5}\n", "robot.encoder_ticks_per_rev",
                "expected an integer");
