@@ -47,7 +47,10 @@ int main(int argc, char** argv) {
     }
   }
   if (!is_file(run_dir + "/trajectory.csv")) {
-    std::cerr << "echorig-view: " << run_dir << "/trajectory.csv: no such file\n";
+    struct stat st;
+    const bool exists = ::stat((run_dir + "/trajectory.csv").c_str(), &st) == 0;
+    std::cerr << "echorig-view: " << run_dir << "/trajectory.csv: "
+              << (exists ? "not a regular file" : "no such file") << "\n";
     return 2;
   }
   const std::string err = echorig::view::write_replay_html(run_dir, sc);

@@ -1,5 +1,10 @@
 # echorig_view: the page's data (unit) and the page in headless Chromium.
 echorig_add_gtest(test_view_replay SOURCES test_replay.cpp LIBS echorig::view LABELS unit)
+if(TARGET echorig-view)
+  add_test(NAME view.bad_run_dir
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_run_dir.sh $<TARGET_FILE:echorig-view>)
+  set_tests_properties(view.bad_run_dir PROPERTIES LABELS unit TIMEOUT 60)
+endif()
 
 # Debian's chromium; scripts/dev installs it.
 find_program(ECHORIG_CHROMIUM NAMES chromium chromium-browser)
