@@ -1,6 +1,7 @@
 // echorig-cosim: command line and program (see cosim_app.hpp).
 #include "cosim_app.hpp"
 
+#include "echorig/bridge/lcm_shell.hpp"
 #include "echorig/cli.hpp"
 
 #include <sys/stat.h>
@@ -134,6 +135,11 @@ int run_cosim(const CosimOptions& o) {
   co.quiet = o.quiet;
   co.run_id = o.run_id;
   if (!o.lcm_url.empty()) {
+    if (const std::string why = echorig::bridge::lcm_open_problem(o.lcm_url); !why.empty()) {
+      std::fprintf(stderr, "echorig-cosim: cannot open LCM URL '%s': %s\n", o.lcm_url.c_str(),
+                   why.c_str());
+      return 2;
+    }
     lcm = std::make_unique<lcm::LCM>(o.lcm_url);
     if (!lcm->good()) {
       std::fprintf(stderr, "echorig-cosim: cannot open LCM URL '%s'\n", o.lcm_url.c_str());

@@ -23,6 +23,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "board.hpp"
+#include "echorig/bridge/lcm_shell.hpp"
 #include "echorig/bridge/codec.hpp"
 #include "echorig/cli.hpp"
 #include "lockstep_gate.hpp"
@@ -356,6 +357,10 @@ int run_emulator(const AvrOptions& o) {
   std::unique_ptr<Board> board = load_board(o);
   if (!board) return 2;
   const std::string url = resolve_avr_lcm_url(o.lcm_url);
+  if (const std::string why = echorig::bridge::lcm_open_problem(url); !why.empty()) {
+    fprintf(stderr, "echorig-avr: cannot open LCM URL '%s': %s\n", url.c_str(), why.c_str());
+    return 2;
+  }
   lcm::LCM lcm(url);
   if (!lcm.good()) {
     fprintf(stderr, "echorig-avr: cannot open LCM URL '%s'\n", url.c_str());

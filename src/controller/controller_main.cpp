@@ -63,6 +63,11 @@ int main(int argc, char** argv) {
                    (scenario_path.empty() ? sc.source : scenario_path) + ": " + e.what());
   }
   const std::string url = bridge::resolve_lcm_url(url_flag.c_str());
+  if (const std::string why = bridge::lcm_open_problem(url); !why.empty()) {
+    std::fprintf(stderr, "echorig-controller: cannot open LCM at \"%s\": %s\n", url.c_str(),
+                 why.c_str());
+    return cli::kExitRuntime;
+  }
   lcm::LCM lcm(url);
   if (!lcm.good()) {
     std::fprintf(stderr, "echorig-controller: cannot open LCM at \"%s\"\n", url.c_str());

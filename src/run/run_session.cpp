@@ -7,6 +7,8 @@
 // write the reports from the in-memory record.
 #include "echorig/run/run_session.hpp"
 
+#include "echorig/bridge/lcm_shell.hpp"
+
 #include <lcm/lcm-cpp.hpp>
 #include <fcntl.h>
 #include <signal.h>
@@ -254,6 +256,10 @@ int Runner::open_bus() {
   if (url_port(url_) == -2) {
     std::cerr << echorig::run::bad_input_text("--lcm-url: bad port in '" + url_ + "'");
     return 2;
+  }
+  if (const std::string why = echorig::bridge::lcm_open_problem(url_); !why.empty()) {
+    std::cerr << "echorig: cannot open LCM at " << url_ << ": " << why << "\n";
+    return opt_.lcm_url.empty() ? 1 : 2;
   }
   lcm_ = std::make_unique<lcm::LCM>(url_);
   if (!lcm_->good()) {

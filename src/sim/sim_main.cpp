@@ -49,6 +49,11 @@ int main(int argc, char** argv) {
     }
   }
   const std::string url = bridge::resolve_lcm_url(o.lcm_url.c_str());
+  if (const std::string why = bridge::lcm_open_problem(url); !why.empty()) {
+    std::fprintf(stderr, "echorig-sim: cannot open LCM with URL \"%s\": %s\n", url.c_str(),
+                 why.c_str());
+    return cli::kExitRuntime;
+  }
   lcm::LCM lcm(url);
   if (!lcm.good()) {
     std::fprintf(stderr, "echorig-sim: cannot open LCM with URL \"%s\"\n", url.c_str());

@@ -334,6 +334,14 @@ TEST(SimProcess, BadFlagsExitTwoAndHelpExitsZero) {
         << sim.stderr_text();
     EXPECT_LT(sim.stderr_text().size(), 300u) << sim.stderr_text();
   }
+  {
+    // tcpq without its server: LCM 1.3.1 would abort the process on the first
+    // handle() (FD_SET of socket -1); refused with a message instead.
+    SimProcess sim(dir, {"--lcm-url", "tcpq://127.0.0.1:1", "--duration", "0.1"});
+    EXPECT_EQ(sim.wait(10.0), 1) << sim.stderr_text();
+    EXPECT_NE(sim.stderr_text().find("no LCM TCP server answers at 127.0.0.1:1"), std::string::npos)
+        << sim.stderr_text();
+  }
   for (const char* u : {"bogus://x", "no-provider"}) {
     SimProcess sim(dir, {"--lcm-url", u});
     EXPECT_EQ(sim.wait(10.0), 2) << u;

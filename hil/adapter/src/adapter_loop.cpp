@@ -1,6 +1,8 @@
 // echorig-hil: the adapter's run loop (see adapter_loop.hpp).
 #include "echorig/hil/adapter_loop.hpp"
 
+#include "echorig/bridge/lcm_shell.hpp"
+
 #include <poll.h>
 #include <signal.h>
 #include <time.h>
@@ -423,6 +425,10 @@ int run_adapter(const AdapterOptions& opt) {
   echorig::cli::install_stop_handler(on_signal);
 
   const std::string url = bridge::resolve_lcm_url(opt.lcm_url.empty() ? nullptr : opt.lcm_url.c_str());
+  if (const std::string why = bridge::lcm_open_problem(url); !why.empty()) {
+    std::fprintf(stderr, "echorig-hil: cannot open LCM at %s: %s\n", url.c_str(), why.c_str());
+    return kExitFatal;
+  }
   Adapter a(opt, cfg, url);
   if (!a.lcm_good()) {
     std::fprintf(stderr, "echorig-hil: cannot open LCM at %s\n", url.c_str());

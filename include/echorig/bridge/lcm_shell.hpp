@@ -14,7 +14,12 @@
 #include <lcm/lcm-cpp.hpp>
 #include <lcm/lcm.h>
 
+#include <fcntl.h>
+#include <netdb.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -34,6 +39,45 @@ inline int64_t steady_now_us() {
   return std::chrono::duration_cast<std::chrono::microseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
+}
+
+// Why `url` cannot be opened, known before lcm::LCM tries, or "". LCM
+// 1.3.1's tcpq provider without its server does not fail: it retries,
+// then aborts the process on its first handle() or publish() (FD_SET of
+// the socket -1). So a tcpq:// URL is tried first: a TCP connection to its
+// HOST:PORT (default 7700) within 2 s of wall time.
+inline std::string lcm_open_problem(const std::string& url) {
+  if (url.rfind("tcpq://", 0) != 0) return {};
+  std::string hostport = url.substr(7);
+  hostport = hostport.substr(0, hostport.find_first_of("?/"));
+  std::string host = hostport, port = "7700";
+  if (const size_t c = hostport.rfind(':'); c != std::string::npos) {
+    host = hostport.substr(0, c);
+    port = hostport.substr(c + 1);
+  }
+  if (host.empty()) host = "127.0.0.1";
+  const std::string why = "no LCM TCP server answers at " + host + ":" + port +
+                          " (tcpq:// needs one running, e.g. java -cp lcm.jar lcm.lcm.TCPService)";
+  addrinfo hints{}, *res = nullptr;
+  hints.ai_socktype = SOCK_STREAM;
+  if (::getaddrinfo(host.c_str(), port.c_str(), &hints, &res) != 0 || !res) return why;
+  bool ok = false;
+  for (addrinfo* a = res; a && !ok; a = a->ai_next) {
+    const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    if (fd < 0) continue;
+    if (::connect(fd, a->ai_addr, a->ai_addrlen) == 0) {
+      ok = true;
+    } else if (errno == EINPROGRESS) {
+      pollfd p{fd, POLLOUT, 0};
+      int err = 0;
+      socklen_t len = sizeof err;
+      ok = ::poll(&p, 1, 2000) == 1 && ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &len) == 0 &&
+           err == 0;
+    }
+    ::close(fd);
+  }
+  ::freeaddrinfo(res);
+  return ok ? std::string() : why;
 }
 
 // Publishes an outbox's datagrams (false if any publish failed).
