@@ -88,7 +88,8 @@ void add_flags(CLI::App& app, AvrOptions& o, Flags& f) {
   app.add_option("--lcm-url", o.lcm_url,
                  std::string("LCM URL (default: env LCM_DEFAULT_URL, else ") +
                      echorig::bridge::kDefaultLcmUrl + ")")
-      ->type_name("URL")->check(non_empty("URL"));
+      ->type_name("URL")
+      ->check([](const std::string& v) { return echorig::bridge::check_lcm_url(v); });
   app.add_option("--freq", f.freq,
                  "CPU clock in Hz, 1000..40000000 (default: the ELF's .mmcu F_CPU, else "
                  "14745600, the echorig board's crystal)")

@@ -85,7 +85,8 @@ void add_flags(CLI::App& app, AdapterOptions& o, Flags& f) {
   app.add_option("--lcm-url", o.lcm_url,
                  std::string("LCM URL (default: $LCM_DEFAULT_URL, else ") +
                      echorig::bridge::kDefaultLcmUrl + ")")
-      ->type_name("URL")->check(non_empty("URL"));
+      ->type_name("URL")
+      ->check([](const std::string& v) { return echorig::bridge::check_lcm_url(v); });
   app.add_option("--stats-period", f.stats,
                  "seconds between HIL_STATS messages, 0.05..3600 (default 1)")
       ->type_name("S")->check(seconds_in(0.05, 3600));

@@ -78,6 +78,8 @@ TEST(HilAdapterOptions, EveryBadFlagIsNamed) {
       {{"--port", "/dev/x", "--baud", "115200x"}, "--baud"},
       {{"--port", "/dev/x", "--baud"}, "--baud: 1 required N missing"},
       {{"--port", "/dev/x", "--lcm-url", ""}, "--lcm-url"},
+      {{"--port", "/dev/x", "--lcm-url", "garbage"}, "PROVIDER://ADDRESS"},
+      {{"--port", "/dev/x", "--lcm-url", "bogus://x"}, "unknown LCM provider"},
       {{"--port", "/dev/x", "--stats-period", "0.01"}, "--stats-period"},
       {{"--port", "/dev/x", "--stats-period", "inf"}, "--stats-period"},
       {{"--port", "/dev/x", "--retry", "61"}, "--retry"},

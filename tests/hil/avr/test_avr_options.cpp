@@ -93,6 +93,8 @@ TEST(AvrOptions, EveryBadFlagIsNamed) {
       {{"fw.elf", "--lockstep-period", "0.5"}, "--lockstep-period"},
       {{"fw.elf", "--lockstep-period", "20ms"}, "--lockstep-period"},
       {{"fw.elf", "--lcm-url", ""}, "--lcm-url"},
+      {{"fw.elf", "--lcm-url", "garbage"}, "PROVIDER://ADDRESS"},
+      {{"fw.elf", "--lcm-url", "bogus://x"}, "unknown LCM provider"},
       {{"fw.elf", "--freq", "999"}, "--freq"},
       {{"fw.elf", "--freq", "8e6.5"}, "--freq"},
       {{"fw.elf", "--freq", "1000.5"}, "--freq"},
