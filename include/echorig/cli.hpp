@@ -63,21 +63,6 @@ inline std::optional<double> parse_decimal(const std::string& s) {
   return v;
 }
 
-// Checks the form of an --lcm-url value: PROVIDER://... with a provider this
-// LCM (1.3.1) has. Returns an error message, or "" when the URL looks usable
-// (whether it really opens is only known when lcm::LCM tries).
-inline std::string check_lcm_url(const std::string& url) {
-  const size_t sep = url.find("://");
-  if (sep == std::string::npos || sep == 0)
-    return "--lcm-url: expected PROVIDER://ADDRESS (e.g. udpm://239.255.76.67:7667?ttl=0), "
-           "got \"" + url + "\"";
-  const std::string provider = url.substr(0, sep);
-  if (provider != "udpm" && provider != "tcpq" && provider != "memq" && provider != "file")
-    return "--lcm-url: unknown LCM provider \"" + provider +
-           "\" (expected udpm, tcpq, memq or file)";
-  return {};
-}
-
 // Checks a --run-id value: a nonzero decimal 64-bit integer (CLI11 alone
 // would saturate one that does not fit). Returns an error message or "".
 inline std::string check_run_id(const std::string& v) {
