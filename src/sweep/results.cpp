@@ -1,6 +1,8 @@
 // results.csv, summary.json, sweep.json (results.hpp).
 #include "echorig/sweep/results.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -132,7 +134,20 @@ void write_csv(std::ostream& os, const Table& t) {
   }
 }
 
+namespace {
+
+// The inputs of `merge` are files a sweep wrote: a FIFO in their place would
+// block the open for ever, a directory or a device is no output either.
+void require_regular(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    throw std::runtime_error(path + ": not a regular file (not a sweep output directory?)");
+}
+
+}  // namespace
+
 Table read_csv(const std::string& path) {
+  require_regular(path);
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
   Table t;
@@ -187,6 +202,7 @@ void write_manifest(const std::string& path, const Manifest& m) {
 }
 
 Manifest read_manifest(const std::string& path) {
+  require_regular(path);
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open (not a sweep output directory?)");
   Manifest m;

@@ -219,6 +219,13 @@ TEST(SweepCli, BadInputExits2WithFileKeyAndLine) {
   }
   EXPECT_EQ(sh(kBin + " sweep merge --out " + d + "/m 2>/dev/null"), 2);
   EXPECT_EQ(sh(kBin + " sweep merge " + d + " --out " + d + "/m 2>/dev/null"), 2);
+  // A FIFO where sweep.json should be: refused, not opened (it would wait
+  // for a writer for ever).
+  sh("mkdir -p '" + d + "/fifo' && mkfifo '" + d + "/fifo/sweep.json'");
+  EXPECT_EQ(sh("timeout 20 " + kBin + " sweep merge " + d + "/fifo --out " + d + "/m 2> " + d +
+               "/err"),
+            2);
+  EXPECT_NE(slurp(d + "/err").find("not a regular file"), std::string::npos) << slurp(d + "/err");
   EXPECT_EQ(sh(kBin + " sweep --help > /dev/null"), 0);
   sh("rm -rf '" + d + "'");
 }
