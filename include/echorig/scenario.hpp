@@ -217,6 +217,8 @@ struct ControllerConfig {
   double side_spin = 0.10;          // m: a turn away from the obstacle (Steps 2, 4) once
                                     // the other side's front side sonar was closer than
                                     // this: on the spot for the rest of it; 0: off (the arc)
+  double scan_side = 0.14;          // m: Steps 1/4's scan swings away from a face closer than
+                                    // this on the wall side's front side sonar; 0: off
 };
 
 // ---------------------------------------------------------------- sim

@@ -27,6 +27,7 @@ set:
   controller.align_spin: 0
   controller.back_off: 0
   controller.side_spin: 0
+  controller.scan_side: 0
 families:
   - name: open
     generate:

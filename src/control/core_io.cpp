@@ -181,6 +181,7 @@ void set_beyond_paper(const Scenario& sc, wf_params_t& p) {
   p.align_spin_mm = fixed<uint16_t>(c.align_spin, 1000.0);
   p.back_mm = fixed<uint16_t>(c.back_off, 1000.0);
   p.side_spin_mm = fixed<uint16_t>(c.side_spin, 1000.0);
+  p.scan_side_mm = fixed<uint16_t>(c.scan_side, 1000.0);
 }
 
 }  // namespace

@@ -451,7 +451,8 @@ static const wf_params_t wf_defaults WF_FLASH = {
     WF_DEFAULT_LEAVE_SPIN, /* leave_spin */
     WF_DEFAULT_ALIGN_SPIN_MM, /* align_spin_mm */
     WF_DEFAULT_BACK_MM, /* back_mm */
-    WF_DEFAULT_SIDE_SPIN_MM /* side_spin_mm */
+    WF_DEFAULT_SIDE_SPIN_MM, /* side_spin_mm */
+    WF_DEFAULT_SCAN_SIDE_MM /* scan_side_mm */
 };
 
 /* wf_params_default counts the bytes in 8 bits */
@@ -527,6 +528,7 @@ static const uint8_t wf_checks_b[] WF_FLASH = {
     WF_CK(align_spin_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(back_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(side_spin_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
+    WF_CK(scan_side_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(blind_v2_mrad_s, WF_CK_U16, WF_LO_0, 10000, WF_EPARAM_SPEED),
     WF_CK(goal, WF_CK_U8, WF_LO_0, WF_POINT_GOAL ? WF_GOAL_LINE : WF_GOAL_AREA, WF_EPARAM_GOAL),
     WF_SPEED_CK(turn_v2_mrad_s, WF_LO_1)};
@@ -841,6 +843,15 @@ WF_NOINLINE static uint8_t wf_obstacle_ahead(const wf_state_t *s, const wf_input
   return lo < s->echo_spin_us ? (uint8_t)(WF_HIT_SPIN | 1u) : 1u;
 }
 
+/* An echo closer than mm (mm 0: off): echo < wf_echo_for(mm, c) <=>
+ * 10 echo + c/2 < mm c, two products instead of a division (no state for
+ * a derived threshold: the RAM is short), and none for "no echo", the
+ * usual reading of a side sonar. */
+static int wf_echo_within(uint16_t echo, uint16_t mm, const wf_params_t *p) {
+  if (echo == WF_NO_ECHO || !mm) return 0;
+  return wf_mul16(echo, 10u) + (p->echo_us_per_cm >> 1) < wf_mul16(mm, p->echo_us_per_cm);
+}
+
 /* Side guard: the front side sonar on the wall side (other = 0) or on the
  * other side (other = 1) closer than side_guard_mm (echo_side_us is 0 when
  * off, and WF_NO_ECHO is never below it). */
@@ -1119,6 +1130,11 @@ static int16_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t 
    * from it (Step 2 turns toward that side, so it cannot be a hit) */
   if (wf_side_close(s, p, in, 1)) {
     f = p->wall_side == WF_SIDE_RIGHT ? (uint8_t)(f | WF_G_SCAN_R) : (uint8_t)(f & ~WF_G_SCAN_R);
+  } else if (wf_echo_within(in->echo_us[WF_U3 + p->wall_side], p->scan_side_mm, p)) {
+    /* a face within scan_side_mm on the wall side, not yet a hit (the
+     * side guard's is nearer): swing away from it, since a swing toward
+     * it turns that sonar's beam off the face and the body onto it */
+    f = p->wall_side == WF_SIDE_RIGHT ? (uint8_t)(f & ~WF_G_SCAN_R) : (uint8_t)(f | WF_G_SCAN_R);
   } else {
     /* something ahead within the gate: hold the heading, so that Eq. 6
      * meets it square (and Step 2 starts as the paper's does) */
@@ -1254,11 +1270,7 @@ static uint8_t wf_turn_spin(wf_state_t *s, const wf_params_t *p, const wf_input_
   /* a turn's first tick (Step 2's, Step 4's: both begin in wf_enter)
    * forgets the last turn's */
   if (s->ticks_in_step <= 1u) s->flags = (uint8_t)(s->flags & ~WF_F_TURN_SPIN);
-  /* range < side_spin_mm <=> 10 echo + c/2 < side_spin_mm c (no state for a
-   * derived threshold: the RAM is short, and only a turn's ticks ask) */
-  if (other != WF_NO_ECHO && wf_mul16(other, 10u) + (p->echo_us_per_cm >> 1) <
-                                 wf_mul16(p->side_spin_mm, p->echo_us_per_cm))
-    s->flags |= WF_F_TURN_SPIN;
+  if (wf_echo_within(other, p->side_spin_mm, p)) s->flags |= WF_F_TURN_SPIN;
   return s->flags & WF_F_TURN_SPIN;
 }
 

@@ -527,6 +527,11 @@ void add_scan_follow_leave_rows(Table<ControllerConfig>& t) {
         "on the spot at turn_v2 for the rest of that turn, since the arc's forward motion "
         "carries the body into the face it turns toward (a room corner, a second obstacle); "
         "0: off (the arc at step2_v1 / step2_v2)");
+  t.add("scan_side", &C::scan_side, number("m", closed(0.0, 4.0)),
+        "the scan of Steps 1 and 4 (scan_deg): the front side sonar on the wall side (U3; U4 "
+        "with wall_side left) closer than this, but not yet within side_guard, swings the scan "
+        "away from that side, since a swing toward it turns that sonar's beam off the face and "
+        "carries the body onto it; 0: off (the scan's swing by the heading alone)");
 }
 
 // The rows in the order docs/scenario-keys.md lists them.

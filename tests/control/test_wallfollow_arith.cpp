@@ -95,6 +95,7 @@ void old_params_default(wf_params_t* p) {
   p->align_spin_mm = WF_DEFAULT_ALIGN_SPIN_MM;
   p->back_mm = WF_DEFAULT_BACK_MM;
   p->side_spin_mm = WF_DEFAULT_SIDE_SPIN_MM;
+  p->scan_side_mm = WF_DEFAULT_SCAN_SIDE_MM;
 }
 
 // wf_echo_for as it divided before (oracle).

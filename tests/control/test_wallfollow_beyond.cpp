@@ -318,6 +318,41 @@ TEST_F(Beyond, SideGuardHitsOnTheWallSideAndSwingsAwayFromTheOther) {
   EXPECT_EQ(step(input(0, kNo, kNo, close)).step, WF_STEP_TO_TARGET);
 }
 
+// Steps 1 and 4's scan: the wall side's front side sonar (U3) closer than
+// scan_side_mm but not within side_guard swings the scan away from it (to
+// the left), past the heading's limit while it hears the face; silent
+// again, the heading's swing goes on. scan_side_mm 0: the heading's swing
+// alone. Mirrored with the obstacle on the left (U4, to the right).
+TEST_F(Beyond, AFaceWithinScanSideOnTheWallSideSwingsTheScanAway) {
+  ASSERT_GT(p.scan_ddeg, 0u);
+  ASSERT_LT(p.side_guard_mm, 100u);
+  ASSERT_GT(p.scan_side_mm, 100u);
+  const uint16_t near = cm(10);  // beyond the side guard, within scan_side
+  for (uint16_t side : {uint16_t{WF_DEFAULT_SCAN_SIDE_MM}, uint16_t{0}}) {
+    p.scan_side_mm = side;
+    init();
+    // 25 deg left of the goal heading: past the scan's limit, a swing right
+    wf_output_t o = step(input(3350));
+    ASSERT_EQ(o.step, WF_STEP_TO_TARGET);
+    EXPECT_EQ(o.v2_mrad_s, -p.step2_v2_mrad_s) << side;
+    for (int k = 0; k < 3; ++k) {
+      o = step(input(3350, kNo, kNo, near));
+      EXPECT_EQ(o.step, WF_STEP_TO_TARGET) << side << " tick " << k;
+      EXPECT_EQ(o.v2_mrad_s, side ? p.step2_v2_mrad_s : -p.step2_v2_mrad_s) << side << " " << k;
+    }
+    EXPECT_EQ(step(input(3350)).v2_mrad_s, -p.step2_v2_mrad_s) << side;
+  }
+  p.wall_side = WF_SIDE_LEFT;
+  p.scan_side_mm = WF_DEFAULT_SCAN_SIDE_MM;
+  init();
+  EXPECT_EQ(step(input(250)).v2_mrad_s, p.step2_v2_mrad_s);  // 25 deg right: a swing left
+  wf_input_t in = input(250);
+  in.echo_us[WF_U4] = near;
+  const wf_output_t o = step(in);
+  EXPECT_EQ(o.step, WF_STEP_TO_TARGET);
+  EXPECT_EQ(o.v2_mrad_s, -p.step2_v2_mrad_s);
+}
+
 // Area goal, Step 4's turn toward the target: the obstacle just left, still
 // ahead of both beams, is a new hit (paper: the turn goes on blind).
 TEST_F(Beyond, AreaStep4TurnHearsEq6) {

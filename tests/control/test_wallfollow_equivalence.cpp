@@ -50,6 +50,7 @@ void paper_mode(wf_params_t& p) {
   p.align_spin_mm = 0;
   p.back_mm = 0;
   p.side_spin_mm = 0;
+  p.scan_side_mm = 0;
   p.goal = WF_GOAL_AREA;
 }
 static_assert(sizeof(wf_output_t) == 12, "wf_output_t has no padding to compare");

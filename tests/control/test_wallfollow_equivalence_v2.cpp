@@ -134,6 +134,7 @@ wf_params_t random_params(Rng& g) {
   p.align_spin_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   p.back_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   p.side_spin_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
+  p.scan_side_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   return p;
 }
 

@@ -205,8 +205,9 @@ static const uint8_t ext_layout[] HIL_FLASH = {
     EXT_F(half_tick_q10),  EXT_F(turn_v2_mrad_s),      EXT_F(scan_ddeg),
     EXT_F(blind_arc_mm),   EXT_F(guard_turn_ddeg),     EXT_F(lost_leave),
     EXT_F(loop_leave),     EXT_F(side_guard_mm),       EXT_F(leave_spin),
-    EXT_F(align_spin_mm),  EXT_F(back_mm),             EXT_F(side_spin_mm)};
-HIL_LAYOUT_FITS(ext_layout_fits, wf_params_t, gate_mm, side_spin_mm);
+    EXT_F(align_spin_mm),  EXT_F(back_mm),             EXT_F(side_spin_mm),
+    EXT_F(scan_side_mm)};
+HIL_LAYOUT_FITS(ext_layout_fits, wf_params_t, gate_mm, scan_side_mm);
 
 /* ---------------------------------------------------------------- encoder */
 /* COBS output of one byte: code_at is the pending block's code byte slot,

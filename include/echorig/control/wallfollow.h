@@ -185,6 +185,13 @@ typedef struct {
                                  turns toward: a concave corner, a second
                                  obstacle or a room wall beside);
                                  0..4000, 0 = off (the arc) */
+  uint16_t scan_side_mm;      /* the scan of Steps 1 and 4 (scan_ddeg):
+                                 the front side sonar on the wall side
+                                 (U3; U4 with the obstacle on the left)
+                                 closer than this swings the scan away
+                                 from that side (a swing toward it takes
+                                 the beam off the face and carries the
+                                 body onto it); 0..4000, 0 = off */
 } wf_params_t;
 
 /* WF_GOAL_LINE: the area goal (target_az, no target point), but with the
@@ -310,6 +317,7 @@ typedef struct {
 #define WF_DEFAULT_ALIGN_SPIN_MM 150u
 #define WF_DEFAULT_BACK_MM 100u
 #define WF_DEFAULT_SIDE_SPIN_MM 100u
+#define WF_DEFAULT_SCAN_SIDE_MM 140u
 
 /* The core's memory between ticks. Opaque in spirit: only wf_* touch it.
  * Fixed size (no padding, host and AVR), no pointers. The first block is

@@ -329,6 +329,7 @@ void wf_params_default(wf_params_t *p) {
   p->align_spin_mm = WF_DEFAULT_ALIGN_SPIN_MM;
   p->back_mm = WF_DEFAULT_BACK_MM;
   p->side_spin_mm = WF_DEFAULT_SIDE_SPIN_MM; /* (later behaviour) */
+  p->scan_side_mm = WF_DEFAULT_SCAN_SIDE_MM; /* (later behaviour) */
 }
 
 /* ------------------------------------------------------------ checks */
@@ -348,7 +349,8 @@ static int wf_speed_ok(int16_t v, int16_t lo) { return v >= lo && v <= 10000; }
 static int wf_extra_check(const wf_params_t *p) {
   if (p->gate_mm > 4000u || p->align_fallback_ddeg > 1800u || p->front_guard_mm > 4000u ||
       p->blind_arc_mm > 1000u || p->side_guard_mm > 4000u /* (later behaviour) */ ||
-      p->align_spin_mm > 4000u || p->back_mm > 4000u || p->side_spin_mm > 4000u /* (later) */)
+      p->align_spin_mm > 4000u || p->back_mm > 4000u || p->side_spin_mm > 4000u ||
+      p->scan_side_mm > 4000u /* (later) */)
     return WF_EPARAM_DISTANCE;
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
   if (p->goal != WF_GOAL_AREA && (p->goal != WF_GOAL_POINT || !WF_POINT_GOAL))
@@ -731,6 +733,18 @@ static int32_t wf_scan_v2(wf_state_t *s, const wf_params_t *p, const wf_input_t 
     }
     s->flags2 = (uint8_t)(s->flags2 & ~WF_G_SCAN_R);
     return p->step2_v2_mrad_s;
+  }
+  /* (later behaviour: a face within scan_side on the wall side swings the
+   * scan away from it) */
+  if (p->scan_side_mm &&
+      in->echo_us[p->wall_side == WF_SIDE_RIGHT ? WF_U3 : WF_U4] <
+          wf_echo_for(p->scan_side_mm, p->echo_us_per_cm)) {
+    if (p->wall_side == WF_SIDE_RIGHT) {
+      s->flags2 = (uint8_t)(s->flags2 & ~WF_G_SCAN_R);
+      return p->step2_v2_mrad_s;
+    }
+    s->flags2 |= WF_G_SCAN_R;
+    return -(int32_t)p->step2_v2_mrad_s;
   }
   if (in->echo_us[WF_U1] < s->echo_gate_us || in->echo_us[WF_U2] < s->echo_gate_us)
     return hold;

@@ -251,6 +251,7 @@ Le ext_oracle(wf_params_t* p) {
   w.put(&p->align_spin_mm);
   w.put(&p->back_mm);
   w.put(&p->side_spin_mm);
+  w.put(&p->scan_side_mm);
   return w;
 }
 

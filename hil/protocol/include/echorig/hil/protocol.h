@@ -80,7 +80,7 @@ enum {
 #define HIL_LEN_PARAMS_SCALARS 42u      /* part byte + 41 */
 #define HIL_LEN_PARAMS_CURVE(n) (2u + 4u * (unsigned)(n)) /* part, n, n pairs */
 #define HIL_LEN_PARAMS_LINK 4u
-#define HIL_LEN_PARAMS_EXT 38u          /* part byte + 37 */
+#define HIL_LEN_PARAMS_EXT 40u          /* part byte + 39 */
 #define HIL_LEN_PARAMS_APPLY 1u
 #define HIL_LEN_ACK 4u
 #define HIL_LEN_ERROR 6u
@@ -141,7 +141,7 @@ enum {
   HIL_PARAMS_RIGHT = 2,   /* wf_params_t.right curve */
   HIL_PARAMS_LINK = 3,    /* hil_link_params_t: applies on receipt */
   HIL_PARAMS_EXT = 4,     /* wf_params_t's fields beyond the paper (gate_mm
-                             .. side_spin_mm, struct order); optional: the
+                             .. scan_side_mm, struct order); optional: the
                              firmware keeps its values when it is not sent */
   HIL_PARAMS_APPLY = 5    /* check + apply SCALARS/LEFT/RIGHT(/EXT), wf_init */
 };
