@@ -60,6 +60,7 @@ const char* wf_error_name(int code) {
     case WF_EPARAM_GEOMETRY: return "geometry (wheel radius, track)";
     case WF_EPARAM_GAIN: return "gain";
     case WF_EPARAM_GOAL: return "goal (goal, tolerance)";
+    case WF_EPARAM_SWITCH: return "switch (lost_leave, loop_leave, leave_spin: 0 or 1)";
     default: return "unknown";
   }
 }

@@ -531,7 +531,12 @@ static const uint8_t wf_checks_b[] WF_FLASH = {
     WF_CK(scan_side_mm, WF_CK_U16, WF_LO_0, 4000, WF_EPARAM_DISTANCE),
     WF_CK(blind_v2_mrad_s, WF_CK_U16, WF_LO_0, 10000, WF_EPARAM_SPEED),
     WF_CK(goal, WF_CK_U8, WF_LO_0, WF_POINT_GOAL ? WF_GOAL_LINE : WF_GOAL_AREA, WF_EPARAM_GOAL),
-    WF_SPEED_CK(turn_v2_mrad_s, WF_LO_1)};
+    WF_SPEED_CK(turn_v2_mrad_s, WF_LO_1),
+    /* the switches are 0 or 1: a PARAMS frame's other byte values would
+     * be taken as "on" without a word */
+    WF_CK(lost_leave, WF_CK_U8, WF_LO_0, 1, WF_EPARAM_SWITCH),
+    WF_CK(loop_leave, WF_CK_U8, WF_LO_0, 1, WF_EPARAM_SWITCH),
+    WF_CK(leave_spin, WF_CK_U8, WF_LO_0, 1, WF_EPARAM_SWITCH)};
 
 /* The pose goals': the point goal checks all four, the line goal the last. */
 #define WF_LINE_CHECKS 1u

@@ -34,6 +34,7 @@ int chain_extra_check(const wf_params_t* p) {
   if (p->blind_v2_mrad_s > 10000u) return WF_EPARAM_SPEED;
   if (p->goal > WF_GOAL_LINE) return WF_EPARAM_GOAL;
   if (!speed_ok(p->turn_v2_mrad_s, 1)) return WF_EPARAM_SPEED;
+  if (p->lost_leave > 1u || p->loop_leave > 1u || p->leave_spin > 1u) return WF_EPARAM_SWITCH;
   if (p->goal == WF_GOAL_AREA) return WF_OK;
   if (p->goal == WF_GOAL_LINE) return p->half_tick_q10 < 1u ? WF_EPARAM_GEOMETRY : WF_OK;
   if (p->tolerance_mm < 1u || p->tolerance_mm > 2000u) return WF_EPARAM_GOAL;

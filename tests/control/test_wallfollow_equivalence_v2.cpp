@@ -127,10 +127,10 @@ wf_params_t random_params(Rng& g) {
   p.scan_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 900) : 0);
   p.blind_arc_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 1000) : 0);
   p.guard_turn_ddeg = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 1800) : 0);
-  p.lost_leave = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
-  p.loop_leave = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
+  p.lost_leave = static_cast<uint8_t>(uni(g, 0, 1));  // a switch: 0 or 1 (checked)
+  p.loop_leave = static_cast<uint8_t>(uni(g, 0, 1));  // a switch: 0 or 1 (checked)
   p.side_guard_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
-  p.leave_spin = static_cast<uint8_t>(uni(g, 0, 3) ? uni(g, 0, 1) : pick(g, 0, 255));
+  p.leave_spin = static_cast<uint8_t>(uni(g, 0, 1));  // a switch: 0 or 1 (checked)
   p.align_spin_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   p.back_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);
   p.side_spin_mm = static_cast<uint16_t>(uni(g, 0, 1) ? pick(g, 0, 4000) : 0);

@@ -401,7 +401,8 @@ enum {
   WF_EPARAM_SPEED = 5,
   WF_EPARAM_GEOMETRY = 6,
   WF_EPARAM_GAIN = 7, /* gains must be 0..WF_GAIN_MAX_Q16 */
-  WF_EPARAM_GOAL = 8  /* goal, or a point goal's tolerance */
+  WF_EPARAM_GOAL = 8, /* goal, or a point goal's tolerance */
+  WF_EPARAM_SWITCH = 9 /* lost_leave, loop_leave or leave_spin not 0 or 1 */
 };
 #define WF_GAIN_MAX_Q16 6553600L /* 100.0 */
 int wf_params_check(const wf_params_t *p);

@@ -356,6 +356,8 @@ static int wf_extra_check(const wf_params_t *p) {
   if (p->goal != WF_GOAL_AREA && (p->goal != WF_GOAL_POINT || !WF_POINT_GOAL))
     return WF_EPARAM_GOAL;
   if (!wf_speed_ok(p->turn_v2_mrad_s, 1)) return WF_EPARAM_SPEED;
+  if (p->lost_leave > 1u || p->loop_leave > 1u || p->leave_spin > 1u) /* (later) */
+    return WF_EPARAM_SWITCH;
   if (p->goal == WF_GOAL_AREA) return WF_OK;
   if (p->tolerance_mm < 1u || p->tolerance_mm > 2000u) return WF_EPARAM_GOAL;
   if (p->target_x_mm < -WF_POINT_MAX_MM || p->target_x_mm > WF_POINT_MAX_MM ||
