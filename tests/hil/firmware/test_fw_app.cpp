@@ -1,6 +1,7 @@
 // Host tests of the firmware application (HIL mode) on the fake board.
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <random>
 
 #include "echorig/control/wallfollow.h"
@@ -37,6 +38,22 @@ class FwApp : public ::testing::Test {
     in.left_ticks = static_cast<int32_t>(tick * 3);
     in.right_ticks = static_cast<int32_t>(tick * 3 + 1);
     return in;
+  }
+  // Sends the PARAMS parts in order; each must be acknowledged, once, as
+  // applied (call under ASSERT_NO_FATAL_FAILURE).
+  void apply_params(const wf_params_t& p, const hil_link_params_t& lk,
+                    std::initializer_list<uint8_t> parts) {
+    for (uint8_t part : parts) {
+      fwtest::send_params_part(&p, &lk, part);
+      run(1);
+      auto acks = fwtest::of_type(link.take(), HIL_T_ACK);
+      ASSERT_EQ(acks.size(), 1u) << "part " << int(part);
+      hil_ack_t a{};
+      hil_frame_t f = acks[0].view();
+      ASSERT_EQ(hil_unpack_ack(&f, &a), HIL_OK);
+      EXPECT_EQ(a.part, part);
+      ASSERT_EQ(a.code, HIL_OK) << "part " << int(part);
+    }
   }
   hil_command_t exchange(const wf_input_t& in) {
     fwtest::send_sensor(in);
@@ -133,17 +150,9 @@ TEST_F(FwApp, PoseGoalCommandsEqualWfStep) {
   p.target_x_mm = 400;
   p.target_y_mm = 2500;
   hil_link_params_t lk{FW_DEFAULT_PERIOD_MS, FW_DEFAULT_STALE_PERIODS};
-  for (uint8_t part : {HIL_PARAMS_SCALARS, HIL_PARAMS_LEFT, HIL_PARAMS_RIGHT, HIL_PARAMS_EXT,
-                       HIL_PARAMS_APPLY}) {
-    fwtest::send_params_part(&p, &lk, part);
-    run(1);
-    auto acks = fwtest::of_type(link.take(), HIL_T_ACK);
-    ASSERT_EQ(acks.size(), 1u) << "part " << int(part);
-    hil_ack_t a{};
-    hil_frame_t f = acks[0].view();
-    ASSERT_EQ(hil_unpack_ack(&f, &a), HIL_OK);
-    ASSERT_EQ(a.code, HIL_OK) << "part " << int(part);
-  }
+  ASSERT_NO_FATAL_FAILURE(apply_params(p, lk, {HIL_PARAMS_SCALARS, HIL_PARAMS_LEFT,
+                                              HIL_PARAMS_RIGHT, HIL_PARAMS_EXT,
+                                              HIL_PARAMS_APPLY}));
   wf_state_t ref, stale;  // stale: the decisions alone, never updated
   wf_init(&ref, &p);
   wf_init(&stale, &p);
@@ -217,18 +226,9 @@ TEST_F(FwApp, ParamsFrameIsAppliedAndLinkPartSetsTheStaleTimeout) {
   p.step1_v1_mrad_s = 700;
   p.d_mm = 150;
   hil_link_params_t lk{50, 3};
-  for (uint8_t part : {HIL_PARAMS_SCALARS, HIL_PARAMS_LEFT, HIL_PARAMS_RIGHT, HIL_PARAMS_LINK,
-                       HIL_PARAMS_APPLY}) {
-    fwtest::send_params_part(&p, &lk, part);
-    run(1);
-    auto acks = fwtest::of_type(link.take(), HIL_T_ACK);
-    ASSERT_EQ(acks.size(), 1u) << "part " << int(part);
-    hil_ack_t a{};
-    hil_frame_t f = acks[0].view();
-    ASSERT_EQ(hil_unpack_ack(&f, &a), HIL_OK);
-    EXPECT_EQ(a.part, part);
-    EXPECT_EQ(a.code, HIL_OK) << "part " << int(part);
-  }
+  ASSERT_NO_FATAL_FAILURE(apply_params(p, lk, {HIL_PARAMS_SCALARS, HIL_PARAMS_LEFT,
+                                              HIL_PARAMS_RIGHT, HIL_PARAMS_LINK,
+                                              HIL_PARAMS_APPLY}));
   EXPECT_EQ(fw_app_stale_timeout_us(&app), 150000u);
   wf_state_t ref;
   wf_init(&ref, &p);
